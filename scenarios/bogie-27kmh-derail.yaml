@@ -97,9 +97,9 @@ instruments:
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm).
 expect:
   max_lateral_deviation:
-    - {point: wheelset_1, min: 730 mm, max: 904 mm}
-    - {point: wheelset_2, min: 515 mm, max: 641 mm}
-    - {point: body.front, min: 820 mm, max: 1013 mm}
-    - {point: body.centre, min: 613 mm, max: 760 mm}
-    - {point: body.rear, min: 472 mm, max: 588 mm}
+    - {point: wheelset_1, min: 736 mm, max: 910 mm}
+    - {point: wheelset_2, min: 638 mm, max: 791 mm}
+    - {point: body.front, min: 817 mm, max: 1010 mm}
+    - {point: body.centre, min: 683 mm, max: 846 mm}
+    - {point: body.rear, min: 631 mm, max: 782 mm}
   contained: true

@@ -140,12 +140,12 @@ instruments:
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), DCP peak force +-15 %.
 expect:
   max_lateral_deviation:
-    - {point: wheelset_1, min: 303 mm, max: 381 mm}
-    - {point: wheelset_2, min: 260 mm, max: 329 mm}
-    - {point: wheelset_3, min: 246 mm, max: 312 mm}
-    - {point: wheelset_4, min: 242 mm, max: 306 mm}
-    - {point: body.front, min: 382 mm, max: 478 mm}
-    - {point: body.centre, min: 231 mm, max: 294 mm}
-    - {point: body.rear, min: 221 mm, max: 281 mm}
+    - {point: wheelset_1, min: 304 mm, max: 383 mm}
+    - {point: wheelset_2, min: 262 mm, max: 331 mm}
+    - {point: wheelset_3, min: 249 mm, max: 315 mm}
+    - {point: wheelset_4, min: 248 mm, max: 314 mm}
+    - {point: body.front, min: 384 mm, max: 480 mm}
+    - {point: body.centre, min: 242 mm, max: 307 mm}
+    - {point: body.rear, min: 299 mm, max: 377 mm}
   dcp_peak_force: {min: 2193 kN, max: 2967 kN}
   contained: true

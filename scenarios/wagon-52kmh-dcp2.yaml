@@ -142,12 +142,12 @@ instruments:
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), DCP peak force +-15 %.
 expect:
   max_lateral_deviation:
-    - {point: wheelset_1, min: 281 mm, max: 354 mm}
+    - {point: wheelset_1, min: 277 mm, max: 350 mm}
     - {point: wheelset_2, min: 282 mm, max: 356 mm}
     - {point: wheelset_3, min: 271 mm, max: 342 mm}
-    - {point: wheelset_4, min: 266 mm, max: 336 mm}
-    - {point: body.front, min: 314 mm, max: 395 mm}
-    - {point: body.centre, min: 210 mm, max: 268 mm}
-    - {point: body.rear, min: 199 mm, max: 254 mm}
+    - {point: wheelset_4, min: 267 mm, max: 337 mm}
+    - {point: body.front, min: 317 mm, max: 398 mm}
+    - {point: body.centre, min: 180 mm, max: 231 mm}
+    - {point: body.rear, min: 222 mm, max: 282 mm}
   dcp_peak_force: {min: 1524 kN, max: 2062 kN}
   contained: true

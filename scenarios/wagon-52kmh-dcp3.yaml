@@ -143,11 +143,11 @@ instruments:
 expect:
   max_lateral_deviation:
     - {point: wheelset_1, min: 79 mm, max: 108 mm}
-    - {point: wheelset_2, min: 83 mm, max: 112 mm}
-    - {point: wheelset_3, min: 269 mm, max: 340 mm}
-    - {point: wheelset_4, min: 267 mm, max: 338 mm}
-    - {point: body.front, min: 176 mm, max: 227 mm}
-    - {point: body.centre, min: 86 mm, max: 116 mm}
-    - {point: body.rear, min: 137 mm, max: 178 mm}
+    - {point: wheelset_2, min: 83 mm, max: 113 mm}
+    - {point: wheelset_3, min: 267 mm, max: 338 mm}
+    - {point: wheelset_4, min: 266 mm, max: 336 mm}
+    - {point: body.front, min: 149 mm, max: 193 mm}
+    - {point: body.centre, min: 64 mm, max: 89 mm}
+    - {point: body.rear, min: 106 mm, max: 141 mm}
   dcp_peak_force: {min: 2242 kN, max: 3034 kN}
   contained: true

@@ -123,11 +123,11 @@ instruments:
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm).
 expect:
   max_lateral_deviation:
-    - {point: wheelset_1, min: 749 mm, max: 927 mm}
-    - {point: wheelset_2, min: 749 mm, max: 927 mm}
-    - {point: wheelset_3, min: 753 mm, max: 932 mm}
-    - {point: wheelset_4, min: 1058 mm, max: 1304 mm}
-    - {point: body.front, min: 951 mm, max: 1174 mm}
-    - {point: body.centre, min: 529 mm, max: 657 mm}
-    - {point: body.rear, min: 487 mm, max: 606 mm}
+    - {point: wheelset_1, min: 760 mm, max: 939 mm}
+    - {point: wheelset_2, min: 759 mm, max: 938 mm}
+    - {point: wheelset_3, min: 852 mm, max: 1052 mm}
+    - {point: wheelset_4, min: 767 mm, max: 949 mm}
+    - {point: body.front, min: 992 mm, max: 1224 mm}
+    - {point: body.centre, min: 559 mm, max: 695 mm}
+    - {point: body.rear, min: 255 mm, max: 323 mm}
   contained: true

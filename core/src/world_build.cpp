@@ -24,6 +24,7 @@ constexpr double kGuideClearance = 0.030;
 
 // Long track objects are built of pieces this long (see add_track_run).
 constexpr double kSegment = 5.0;
+constexpr double kRailHullTolerance = 2e-4;  // [m] rail-head hull vs the profile table (hull margin 1 mm)
 
 // Colours for drawing, linear RGB.
 std::array<float, 3> colour_of(const std::string& category) {
@@ -141,24 +142,66 @@ int World::Impl::add_track_box(const std::string& name, const std::string& categ
   return int(track_objects.size()) - 1;
 }
 
+namespace {
+
+// Douglas-Peucker: the fewest points of the polyline `pts` (y, z) that keep
+// every dropped point within `tolerance` of the simplified line.
+std::vector<Eigen::Vector2d> simplify_polyline(const std::vector<Eigen::Vector2d>& pts,
+                                               double tolerance) {
+  if (pts.size() < 3) return pts;
+  std::vector<bool> keep_point(pts.size(), false);
+  keep_point.front() = keep_point.back() = true;
+  std::vector<std::pair<std::size_t, std::size_t>> spans{{0, pts.size() - 1}};
+  while (!spans.empty()) {
+    const auto [a, b] = spans.back();
+    spans.pop_back();
+    const Eigen::Vector2d ab = pts[b] - pts[a];
+    double worst = -1;
+    std::size_t at = a;
+    for (std::size_t i = a + 1; i < b; ++i) {
+      const Eigen::Vector2d ai = pts[i] - pts[a];
+      const double d = std::abs(ab.x() * ai.y() - ab.y() * ai.x()) / ab.norm();
+      if (d > worst) worst = d, at = i;
+    }
+    if (worst > tolerance) {
+      keep_point[at] = true;
+      spans.push_back({a, at});
+      spans.push_back({at, b});
+    }
+  }
+  std::vector<Eigen::Vector2d> out;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (keep_point[i]) out.push_back(pts[i]);
+  return out;
+}
+
+}  // namespace
+
 // The rail head as Bullet sees it once a wheel is handed over: the 60E1
 // contour of the contact element extruded along the track, in 5 m convex
 // segments, so that a wheel leaving the element meets the same rounded
 // gauge corner it has just slid off (a square box corner stood 13 mm
-// proud of it and threw the wheel off when it was handed over).
+// proud of it and threw the wheel off when it was handed over). The contour
+// is sampled every 0.5 mm and thinned to within kRailHullTolerance (17
+// points instead of 39 for 60E1): a convex hull's support function visits
+// every point, and with 2 mm sampling it was a fifth of a derailed run's time.
 void World::Impl::add_rail_head(const std::string& name, double side, int grp, int index) {
   const TrackSpec& tr = scenario.track;
   const ProfileTable table = read_rail_profile(tr.rail.profile.path);
   const double origin = contact->rail_origin_y(side > 0 ? 0 : 1);
   const int segments = std::max(1, int(std::ceil(tr.length / kSegment - 1e-9)));
   const double seg_len = tr.length / segments;
+  std::vector<Eigen::Vector2d> contour;
+  const int samples = int(std::ceil((table.max_y() - table.min_y()) / 0.0005));
+  for (int i = 0; i <= samples; ++i) {
+    const double y = table.min_y() + (table.max_y() - table.min_y()) * i / samples;
+    contour.push_back({y, table.value(y)});
+  }
+  contour = simplify_polyline(contour, kRailHullTolerance);
   auto hull = std::make_unique<btConvexHullShape>();
-  std::vector<ScenePart> parts;
   for (double x : {-seg_len / 2, seg_len / 2}) {
-    for (double y = table.min_y(); y <= table.max_y() + 1e-9; y += 0.002) {
-      const double yy = std::min(y, table.max_y());
-      hull->addPoint(btVector3(x, -side * yy, table.value(yy)), false);  // track y = origin - side * y
-    }
+    for (const Eigen::Vector2d& p : contour)
+      hull->addPoint(btVector3(x, -side * p.x(), p.y()), false);  // track y = origin - side * y
     for (double y : {table.min_y(), table.max_y()})
       hull->addPoint(btVector3(x, -side * y, -kRailHeadHeight), false);
   }
@@ -484,6 +527,7 @@ void World::Impl::build_vehicle() {
 World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   collision_config = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
+  cull.install(*dispatcher);
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<btSequentialImpulseConstraintSolver>();
   dynamics = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),

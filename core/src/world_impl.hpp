@@ -9,6 +9,7 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include "collision_cull.hpp"
 #include "derail/suspension.hpp"
 #include "derail/vehicle_outline.hpp"
 #include "derail/world.hpp"
@@ -120,6 +121,7 @@ struct World::Impl {
   // --- built once (world_build.cpp) ---
   Scenario scenario;
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
+  CollisionCull cull;  // before the dispatcher that uses it
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;

@@ -1,0 +1,42 @@
+// Bullet side of derail/cylinder_cull.hpp: a cheap rejection test in front of Bullet's GJK for pairs of a cylinder
+// (the wheels' treads and flanges, the axles) and a box or convex hull
+// (sleepers, clamps, rails, DCP walls). A derailed wheelset's compound shape
+// overlaps a dozen track objects' bounding boxes every step, and most of its
+// cylinders are far from most of them (a wheel's bounding box reaches 0.46 m
+// fore and aft, where the round wheel does not): GJK on those pairs, at some
+// 15 000 instructions each, was half of a derailed run's time.
+//
+// The test proves separation with two necessary conditions of overlap, in
+// the cylinder's frame: the other shape's oriented bounding box must reach
+// the cylinder's slab along its axis, and its outline projected onto the
+// plane across the axis must come within the radius of the axis. A pair it
+// cannot prove apart goes to Bullet's own convex-convex algorithm, unchanged.
+#pragma once
+
+#include <memory>
+
+#include "derail/cylinder_cull.hpp"
+
+class btCollisionDispatcher;
+
+namespace derail {
+
+// Owns the create functions and the penetration solver they share; must
+// outlive the dispatcher's use of them (keep it beside the dispatcher).
+class CollisionCull {
+ public:
+  CollisionCull();
+  ~CollisionCull();
+  CollisionCull(const CollisionCull&) = delete;
+  CollisionCull& operator=(const CollisionCull&) = delete;
+
+  // Routes cylinder-box and cylinder-convex-hull pairs (both orders) of the
+  // dispatcher through the test. Call before any collision object exists.
+  void install(btCollisionDispatcher& dispatcher);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace derail
