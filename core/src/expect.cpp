@@ -43,6 +43,17 @@ std::vector<CheckOutcome> check_expectations(const Scenario& sc, const RunResult
       }
     out.push_back(c);
   }
+  for (const AccelerationLimit& l : e.peak_acceleration) {
+    CheckOutcome c{"peak_acceleration " + l.sensor + " " + l.filter + " " + l.axis,
+                   range(l.min, l.max, kStandardGravity, "g"), "-", false};
+    for (const InstrumentMetric& m : r.instrument_metrics)
+      if (m.kind == "peak_acceleration" && m.instrument == l.sensor && m.filter == l.filter && m.axis == l.axis) {
+        const double a = m.value * kStandardGravity;  // metrics are in g
+        c.value = show(a, kStandardGravity, "g");
+        c.pass = ran && within(a, l.min, l.max);
+      }
+    out.push_back(c);
+  }
   if (e.dcp_peak_force) {
     double peak = 0;
     for (const LoadCell& cell : r.load_cells) peak = std::max(peak, cell.peak);

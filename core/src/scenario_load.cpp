@@ -597,8 +597,18 @@ void serialize(A& a, LateralDeviationLimit& x) {
 }
 
 template <class A>
+void serialize(A& a, AccelerationLimit& x) {
+  a.string("sensor", x.sensor, kRequired);
+  a.string("filter", x.filter, kRequired);
+  a.string("axis", x.axis, kRequired);
+  a.optional_quantity("min", x.min, dim::acceleration);
+  a.optional_quantity("max", x.max, dim::acceleration);
+}
+
+template <class A>
 void serialize(A& a, ExpectSpec& x) {
   a.sequence("max_lateral_deviation", x.max_lateral_deviation, Need::optional);
+  a.sequence("peak_acceleration", x.peak_acceleration, Need::optional);
   a.optional_mapping("dcp_peak_force", x.dcp_peak_force);
   a.optional_boolean("contained", x.contained);
 }
@@ -1335,6 +1345,31 @@ void validate_expect(const Scenario& s, const Validator& v) {
     if (std::find(points.begin(), points.end(), l.point) == points.end())
       v.fail_at(p + ".point", "'" + l.point + "' is not a point this vehicle reports (expected one of " + names + ")");
     bounds(p, l.min, l.max, dim::length);
+  }
+  for (std::size_t i = 0; i < e.peak_acceleration.size(); ++i) {
+    const AccelerationLimit& l = e.peak_acceleration[i];
+    const std::string p = item_path("expect.peak_acceleration", i);
+    std::string sensors;
+    bool known = false;
+    for (const InstrumentSpec& in : s.instruments)
+      if (in.type == "accelerometer") {
+        sensors += (sensors.empty() ? "" : ", ") + in.name;
+        known = known || in.name == l.sensor;
+      }
+    if (!known)
+      v.fail_at(p + ".sensor", "'" + l.sensor + "' is not an accelerometer of this scenario (expected " +
+                                   (sensors.empty() ? std::string("an accelerometer in instruments") : "one of " + sensors) + ")");
+    std::string filters;
+    bool filtered = false;
+    for (const FilterSpec& f : s.filters) {
+      filters += (filters.empty() ? "" : ", ") + f.name;
+      filtered = filtered || f.name == l.filter;
+    }
+    if (!filtered)
+      v.fail_at(p + ".filter", "'" + l.filter + "' is not a filter of this scenario (expected one of " + filters + ")");
+    if (l.axis != "x" && l.axis != "y" && l.axis != "z")
+      v.fail_at(p + ".axis", "'" + l.axis + "' is not an axis (expected x, y or z)");
+    bounds(p, l.min, l.max, dim::acceleration);
   }
   if (e.dcp_peak_force) {
     if (s.containment.empty())

@@ -16,7 +16,8 @@ check "every shipped scenario has an expect: block" bash -c "! grep -q 'no expec
 check "the table ends with the count" grep -q "^0 limit(s) not met$" "$tmp/shipped.txt"
 [ $status -eq 0 ] || { cat "$tmp/shipped.txt" "$tmp/shipped.err"; }
 
-# A tight limit on the DCP Type 1 run: the front wheelset goes ~0.34 m.
+# Tight limits on the DCP Type 1 run: the front wheelset goes ~0.34 m, the
+# bolster's 40 Hz vertical peak is some 9 g.
 mkdir "$tmp/scenarios" && ln -s "$src/assets" "$tmp/assets"
 sed '/^# Regression limits/,$d' "$src/scenarios/wagon-52kmh-dcp1.yaml" > "$tmp/scenarios/tight.yaml"
 cat >> "$tmp/scenarios/tight.yaml" <<'YAML'
@@ -24,13 +25,16 @@ expect:
   max_lateral_deviation:
     - {point: wheelset_1, max: 100 mm}
     - {point: wheelset_2, max: 2 m}
+  peak_acceleration:
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, max: 0.5 g}
   contained: true
 YAML
 "$derail" check "$tmp/scenarios/tight.yaml" --out "$tmp/kept" > "$tmp/tight.txt" 2>&1
 check "a limit not met exits 4" test $? -eq 4
 check "its row says FAILED" grep -Eq "^wagon-52kmh-dcp1 +max_lateral_deviation wheelset_1 +<= 0\.1 m +0\.[0-9]+ m +FAILED$" "$tmp/tight.txt"
 check "the other limits pass" grep -Eq "max_lateral_deviation wheelset_2 .* ok$" "$tmp/tight.txt"
-check "the count" grep -q "^1 limit(s) not met$" "$tmp/tight.txt"
+check "a peak acceleration over its limit says FAILED" grep -Eq "^wagon-52kmh-dcp1 +peak_acceleration bolster_1 butterworth-40Hz z +<= 0\.5 g +[0-9.]+ g +FAILED$" "$tmp/tight.txt"
+check "the count" grep -q "^2 limit(s) not met$" "$tmp/tight.txt"
 check "--out keeps the run" test -f "$tmp/kept/wagon-52kmh-dcp1/summary.json"
 
 # Bad input: a point the vehicle does not have; exit 2, nothing run.

@@ -46,6 +46,36 @@ TEST(Expect, LimitsPassAndFailOnTheRunsValues) {
   EXPECT_EQ(rows[3].value, "false (dcp_1: wheelset_1 crossed it at t = 1 s)");
 }
 
+TEST(Expect, PeakAccelerationLimitsReadTheFilteredChannel) {
+  // The dcp1 scenario's accelerometers (bolster_1, ...) and filters.
+  const Scenario sc = with_expect(
+      "expect:\n  peak_acceleration:\n"
+      "    - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 2 g, max: 6 g}\n");
+  RunResult r = result(0.35, 2e6, true);
+  auto metric = [](const std::string& filter, const std::string& axis, double g) {
+    return InstrumentMetric{"bolster_1", "peak_acceleration", filter, axis, g, "g", 0.5};
+  };
+  // Other filters and axes of the same sensor carry larger peaks: only the
+  // named channel counts.
+  r.instrument_metrics = {metric("butterworth-180Hz", "y", 20), metric("butterworth-40Hz", "z", 9),
+                          metric("butterworth-40Hz", "y", 4.5)};
+  auto rows = check_expectations(sc, r);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].check, "peak_acceleration bolster_1 butterworth-40Hz y");
+  EXPECT_EQ(rows[1].limit, "2 g ... 6 g");
+  EXPECT_EQ(rows[1].value, "4.5 g");
+  EXPECT_TRUE(rows[1].pass);
+  r.instrument_metrics.back().value = 6.5;
+  EXPECT_FALSE(check_expectations(sc, r)[1].pass);
+  r.instrument_metrics.back().value = 1.5;
+  EXPECT_FALSE(check_expectations(sc, r)[1].pass);
+  // A run without that channel fails the limit.
+  r.instrument_metrics.pop_back();
+  rows = check_expectations(sc, r);
+  EXPECT_FALSE(rows[1].pass);
+  EXPECT_EQ(rows[1].value, "-");
+}
+
 TEST(Expect, NoBlockNoChecks) {
   EXPECT_TRUE(check_expectations(with_expect(""), result(0.35, 2e6, true)).empty());
 }

@@ -335,8 +335,19 @@ struct LateralDeviationLimit {
   std::optional<double> max;       // [m]
 };
 
+// A limit on the peak |a| of one accelerometer's channel through one of the
+// scenario's filters (summary.json / metrics.csv peak_acceleration).
+struct AccelerationLimit {
+  std::string sensor;              // an accelerometer's name
+  std::string filter;              // a filter's name, e.g. "butterworth-40Hz"
+  std::string axis;                // "x", "y" or "z"
+  std::optional<double> min;       // [m/s^2]
+  std::optional<double> max;       // [m/s^2]
+};
+
 struct ExpectSpec {
   std::vector<LateralDeviationLimit> max_lateral_deviation;
+  std::vector<AccelerationLimit> peak_acceleration;
   std::optional<Bounds> dcp_peak_force;  // [N] the largest load cell peak (1 ms mean)
   std::optional<bool> contained;         // summary.json containment.contained
 };
