@@ -18,6 +18,7 @@
 #include <memory>
 
 #include "plot.hpp"
+#include "validate.hpp"
 #include "derail/expect.hpp"
 #include "derail/pose_log.hpp"
 #include "derail/render.hpp"
@@ -54,6 +55,12 @@ commands:
         run each scenario (no frames) and check its expect: limits; prints
         a table and exits 4 if any limit is not met. Outputs go to
         DIR/<scenario name>/ with --out, else to a temporary directory.
+  validate --out DIR [--scenarios DIR] [--force]
+        run the study's single-bogie test (as shipped, at half the time
+        step, without clamps) and write DIR/validation.md comparing it with
+        the study's figures, the runs in DIR/runs/ and plots in DIR/plots/.
+        --scenarios: where bogie-27kmh-derail.yaml is (default: this
+        source tree's scenarios/).
   help  this text
   version
 
@@ -96,6 +103,7 @@ struct Args {
   std::string command;
   std::vector<std::string> positional;
   std::string out;
+  std::string scenarios_dir = DERAIL_SCENARIO_DIR;  // --scenarios (validate)
   bool force = false;
   bool quiet = false;
   std::vector<derail::Override> overrides;
@@ -135,6 +143,7 @@ Args parse_args(int argc, char** argv) {
       return n;
     };
     if (s == "--out") a.out = next();
+    else if (s == "--scenarios") a.scenarios_dir = next();
     else if (s == "--max-bodies") a.limits.max_bodies = count();
     else if (s == "--max-steps") a.limits.max_steps = count();
     else if (s == "--max-rows") a.limits.max_output_rows = count();
@@ -393,6 +402,22 @@ int cmd_check(const Args& a) {
   return failed > 0 ? kExpectFailed : kOk;
 }
 
+int cmd_validate(const Args& a) {
+  if (!a.positional.empty() || a.out.empty()) throw UsageError("validate takes --out DIR and no other arguments");
+  install_stop_handlers();
+  derail_app::ValidateOptions o{a.out, a.scenarios_dir, a.force, a.quiet, &g_stop};
+  const derail_app::ValidateResult r = derail_app::validate(o);
+  if (r.interrupted) {
+    std::cerr << "derail: " << r.message << " (no report written)\n";
+    return kSignalBase + g_stop.load();
+  }
+  if (r.plots_failed) {
+    std::cerr << "derail: plot: " << r.message << " (the report has no plots)\n";
+    return kFailure;
+  }
+  return kOk;
+}
+
 int cmd_resolve(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("resolve takes one SCENARIO");
   std::cout << derail::resolved_scenario_yaml(
@@ -410,6 +435,7 @@ int main(int argc, char** argv) {
     if (a.command == "check") return cmd_check(a);
     if (a.command == "render") return cmd_render(a);
     if (a.command == "plot") return cmd_plot(a);
+    if (a.command == "validate") return cmd_validate(a);
     if (a.command == "help" || a.command == "--help" || a.command == "-h") {
       std::cout << usage();
       return kOk;

@@ -36,6 +36,12 @@ add_test(NAME app.check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/test_check.sh
   $<TARGET_FILE:derail> ${PROJECT_SOURCE_DIR})
 set_tests_properties(app.check PROPERTIES TIMEOUT 1200)
 
+# `derail validate`: the report's rows are its runs' results, and the
+# committed docs/validation/validation.md is current.
+add_test(NAME app.validate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/test_validate.sh
+  $<TARGET_FILE:derail> ${PROJECT_SOURCE_DIR})
+set_tests_properties(app.validate PROPERTIES TIMEOUT 600)
+
 # Rendering (render/): frames, golden image, geometry, determinism, backends.
 # Run without a display, as on CI machines.
 file(GLOB DERAIL_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
