@@ -144,21 +144,21 @@ expect:
   max_lateral_deviation:
     - {point: wheelset_1, min: 277 mm, max: 350 mm}
     - {point: wheelset_2, min: 282 mm, max: 356 mm}
-    - {point: wheelset_3, min: 271 mm, max: 342 mm}
-    - {point: wheelset_4, min: 267 mm, max: 337 mm}
+    - {point: wheelset_3, min: 269 mm, max: 339 mm}
+    - {point: wheelset_4, min: 263 mm, max: 333 mm}
     - {point: body.front, min: 317 mm, max: 398 mm}
-    - {point: body.centre, min: 180 mm, max: 231 mm}
-    - {point: body.rear, min: 222 mm, max: 282 mm}
+    - {point: body.centre, min: 172 mm, max: 221 mm}
+    - {point: body.rear, min: 200 mm, max: 255 mm}
   peak_acceleration:
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 3.68 g, max: 6.77 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 4.03 g, max: 7.29 g}
     - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 11.12 g, max: 17.93 g}
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 5.09 g, max: 8.88 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 3.93 g, max: 7.14 g}
     - {sensor: bolster_1, filter: butterworth-180Hz, axis: x, min: 13.61 g, max: 21.67 g}
     - {sensor: bolster_1, filter: butterworth-180Hz, axis: y, min: 28.38 g, max: 43.82 g}
     - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 17.63 g, max: 27.69 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 3.53 g, max: 6.55 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: y, min: 3.74 g, max: 6.86 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 2.27 g, max: 4.65 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 3.27 g, max: 6.15 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: y, min: 3.99 g, max: 7.23 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 2.30 g, max: 4.70 g}
     - {sensor: body, filter: butterworth-180Hz, axis: x, min: 9.70 g, max: 15.80 g}
     - {sensor: body, filter: butterworth-180Hz, axis: y, min: 9.68 g, max: 15.77 g}
     - {sensor: body, filter: butterworth-180Hz, axis: z, min: 7.84 g, max: 13.01 g}

@@ -123,24 +123,24 @@ instruments:
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g).
 expect:
   max_lateral_deviation:
-    - {point: wheelset_1, min: 760 mm, max: 939 mm}
-    - {point: wheelset_2, min: 759 mm, max: 938 mm}
-    - {point: wheelset_3, min: 852 mm, max: 1052 mm}
-    - {point: wheelset_4, min: 767 mm, max: 949 mm}
-    - {point: body.front, min: 992 mm, max: 1224 mm}
-    - {point: body.centre, min: 559 mm, max: 695 mm}
-    - {point: body.rear, min: 255 mm, max: 323 mm}
+    - {point: wheelset_1, min: 792 mm, max: 979 mm}
+    - {point: wheelset_2, min: 791 mm, max: 978 mm}
+    - {point: wheelset_3, min: 665 mm, max: 824 mm}
+    - {point: wheelset_4, min: 692 mm, max: 856 mm}
+    - {point: body.front, min: 999 mm, max: 1232 mm}
+    - {point: body.centre, min: 580 mm, max: 720 mm}
+    - {point: body.rear, min: 270 mm, max: 341 mm}
   peak_acceleration:
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 24.08 g, max: 37.37 g}
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 22.17 g, max: 34.51 g}
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 6.73 g, max: 11.34 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: x, min: 35.64 g, max: 54.71 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: y, min: 71.65 g, max: 108.73 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 29.64 g, max: 45.71 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 29.06 g, max: 44.84 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: y, min: 9.85 g, max: 16.03 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 10.82 g, max: 17.48 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: x, min: 36.63 g, max: 56.20 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: y, min: 32.30 g, max: 49.69 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: z, min: 24.66 g, max: 38.24 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 19.36 g, max: 30.30 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 22.18 g, max: 34.51 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 6.63 g, max: 11.20 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: x, min: 40.40 g, max: 61.85 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: y, min: 71.67 g, max: 108.75 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 22.81 g, max: 35.46 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 22.86 g, max: 35.54 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: y, min: 11.95 g, max: 19.17 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 6.88 g, max: 11.56 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: x, min: 40.51 g, max: 62.02 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: y, min: 56.14 g, max: 85.46 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: z, min: 17.93 g, max: 28.15 g}
   contained: true

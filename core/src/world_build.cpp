@@ -128,8 +128,7 @@ int World::Impl::add_track_box(const std::string& name, const std::string& categ
   obj->setContactStiffnessAndDamping(m.stiffness, m.damping);
   obj->setUserIndex(int(kind));
   obj->setUserIndex2(index);
-  dynamics->addCollisionObject(obj.get(), grp, group::mask_of(grp));
-  track_objects.push_back(std::move(obj));
+  add_track_object(std::move(obj), grp);
 
   SceneObject o;
   o.name = name;
@@ -226,8 +225,7 @@ void World::Impl::add_rail_head(const std::string& name, double side, int grp, i
     obj->setContactStiffnessAndDamping(steel.stiffness, steel.damping);
     obj->setUserIndex(int(ObjectKind::rail));
     obj->setUserIndex2(index);
-    dynamics->addCollisionObject(obj.get(), grp, group::mask_of(grp));
-    track_objects.push_back(std::move(obj));
+    add_track_object(std::move(obj), grp);
   }
   SceneObject o;
   o.name = name;
@@ -274,10 +272,10 @@ void World::Impl::build_track() {
     const int idx = side > 0 ? 0 : 1;
     const double web_h = tr.rail.height - kRailHeadHeight - kRailFootThickness;
     add_rail_head(rail + ".head", side, grp, idx);
-    add_track_box(rail + ".web", "rail", {len / 2, tr.rail.web_thickness / 2, web_h / 2},
-                  {len / 2, y, -kRailHeadHeight - web_h / 2}, grp, ObjectKind::rail, idx);
-    add_track_box(rail + ".foot", "rail", {len / 2, tr.rail.foot_width / 2, kRailFootThickness / 2},
-                  {len / 2, y, -tr.rail.height + kRailFootThickness / 2}, grp, ObjectKind::rail, idx);
+    add_track_run(rail + ".web", "rail", 0, len, {tr.rail.web_thickness / 2, web_h / 2},
+                  {y, -kRailHeadHeight - web_h / 2}, grp, ObjectKind::rail, idx, kSegment);
+    add_track_run(rail + ".foot", "rail", 0, len, {tr.rail.foot_width / 2, kRailFootThickness / 2},
+                  {y, -tr.rail.height + kRailFootThickness / 2}, grp, ObjectKind::rail, idx, kSegment);
   }
 
   const SleeperSpec& sl = tr.sleepers;
@@ -545,6 +543,8 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   build_device();
   build_containment();
   build_vehicle();
+  index_track_objects();
+  update_track_window();
   contacts.resize(wheelsets.size());
   on_rail.assign(wheelsets.size(), {true, true});
   previous_gap.assign(wheelsets.size(), {0.0, 0.0});

@@ -114,6 +114,15 @@ struct Guide {
   double max_force = 0;  // [N] infinite: no limit
 };
 
+// A static track object and whether it is in Bullet's world now
+// (track_window.cpp: only those near a moving body are).
+struct TrackSlot {
+  double x0 = 0, x1 = 0;   // its extent along the track [m]
+  int group = 0;           // collision group (group::...)
+  bool in_world = false;
+  bool retired = false;    // a broken sleeper's held object: never again
+};
+
 struct World::Impl {
   explicit Impl(const Scenario& s);
   ~Impl();
@@ -128,6 +137,10 @@ struct World::Impl {
   std::unique_ptr<btDiscreteDynamicsWorld> dynamics;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btCollisionObject>> track_objects;
+  std::vector<TrackSlot> track_slots;     // one per track object
+  std::vector<int> track_by_x0;           // track object indices by x0 (then index)
+  double longest_track_piece = 0;         // [m] largest x1 - x0
+  std::vector<int> track_in_world;        // indices now in the world, in track_by_x0 order
   std::vector<std::unique_ptr<btRigidBody>> rigid;  // index = BodyId.index
   std::vector<std::unique_ptr<btTypedConstraint>> joints;
   std::vector<std::unique_ptr<btRigidBody>> loose_sleepers;
@@ -187,6 +200,10 @@ struct World::Impl {
   void build_containment();
   void update_hand_over();
   void process_contacts();
+  // Track objects (track_window.cpp).
+  void add_track_object(std::unique_ptr<btCollisionObject> obj, int grp);
+  void index_track_objects();  // after the track is built
+  void update_track_window();  // every kTrackWindowEvery steps
   void break_sleeper(int index);
   void set_wheelset_mask(int k);
   // Whether wheelset k's collision shape overlaps its rail on `side` (0

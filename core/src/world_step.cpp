@@ -346,7 +346,12 @@ void World::Impl::break_sleeper(int index) {
   const SleeperSpec& spec = scenario.track.sleepers;
   btCollisionShape* shape = held->getCollisionShape();
   const btTransform pose = held->getWorldTransform();
+  // Struck, so in the track window: out of it for good.
   dynamics->removeCollisionObject(held);
+  track_slots[size_t(s.object)].retired = true;
+  track_slots[size_t(s.object)].in_world = false;
+  const auto pos = std::find(track_by_x0.begin(), track_by_x0.end(), s.object) - track_by_x0.begin();
+  track_in_world.erase(std::remove(track_in_world.begin(), track_in_world.end(), int(pos)), track_in_world.end());
   // A box's principal inertia.
   const double m = spec.mass, a = spec.width, b = spec.length, c = spec.height;
   const btVector3 inertia(m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12);
@@ -538,6 +543,8 @@ double World::mechanical_energy() const {
 }
 
 const std::vector<Event>& World::events() const { return impl_->events; }
+int World::collision_object_count() const { return impl_->dynamics->getNumCollisionObjects(); }
+
 bool World::wheel_on_rail(int wheelset, int side) const {
   return impl_->on_rail.at(size_t(wheelset))[size_t(side)];
 }
@@ -556,6 +563,7 @@ std::vector<LoadCell> World::load_cells() const {
 void World::step() {
   Impl& w = *impl_;
   const auto t0 = Clock::now();
+  w.update_track_window();
   w.apply_wheel_rail();
   w.update_hand_over();
   const auto t1 = Clock::now();

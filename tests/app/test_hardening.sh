@@ -102,7 +102,7 @@ check "--max-steps refusal writes nothing" test ! -e "$tmp/limit"
 check "--max-steps raises the limit" test $? -eq 0
 "$derail" resolve "$src/tests/data/bad/limit-rows.yaml" --max-rows 8000000 > /dev/null
 check "--max-rows raises the limit" test $? -eq 0
-"$derail" resolve "$src/tests/data/bad/limit-bodies-track.yaml" --max-bodies 100000 > /dev/null
+"$derail" resolve "$src/tests/data/bad/limit-bodies-track.yaml" --max-bodies 200000 > /dev/null
 check "--max-bodies raises the limit" test $? -eq 0
 for bad in "--max-steps 0" "--max-steps -5" "--max-steps lots" "--max-rows 1e6" "--max-bodies"; do
   # shellcheck disable=SC2086

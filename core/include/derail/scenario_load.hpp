@@ -61,8 +61,10 @@ Override parse_override(const std::string& text);
 // --max-bodies, --max-steps and --max-rows (docs/hardening.md).
 struct ScenarioLimits {
   // Bodies and track objects the world creates: the vehicle's bodies, and
-  // each sleeper with its fasteners (about 780 on the 100 m test track).
-  long max_bodies = 10'000;
+  // each sleeper with its fasteners (about 780 on the 100 m test track, some
+  // 7700 per km). Only those near the vehicle are in Bullet's world at a
+  // time, so the limit is one of memory and building time: ~13 km.
+  long max_bodies = 100'000;
   // simulation.duration / simulation.time_step (the wagon steps at about
   // 17 000 steps/s on one core: some 10 min of wall time).
   long max_steps = 10'000'000;

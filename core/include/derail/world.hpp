@@ -130,6 +130,9 @@ class World {
   // (Bullet's compliant contacts, small, are not counted).
   double mechanical_energy() const;
   const StepProfile& last_step_profile() const;
+  // Collision objects in Bullet's world now: the moving bodies and the
+  // track objects near them (track_window.cpp), not the whole track.
+  int collision_object_count() const;
 
   // What there is to see, for the renderer and the pose log (built once).
   const SceneDescription& scene() const;

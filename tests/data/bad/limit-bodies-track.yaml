@@ -1,10 +1,10 @@
-# expect: <file>:7:11: track.length: 76923 bodies and track objects (3 vehicle bodies, 15384 sleepers with 4 fasteners each) is more than the limit of 10000
-# A 10 km track: over 15 000 sleepers with their fasteners.
+# expect: <file>:7:11: track.length: 153848 bodies and track objects (3 vehicle bodies, 30769 sleepers with 4 fasteners each) is more than the limit of 100000
+# A 20 km track: over 30 000 sleepers with their fasteners.
 name: corpus-base
 simulation:
   duration: 1 s
 track:
-  length: 10 km
+  length: 20 km
   rail:
     profile: ../../../assets/profiles/60E1_1in40.prr
 vehicle:
