@@ -452,11 +452,33 @@ void serialize(A& a, FrameSpec& x) {
 }
 
 template <class A>
+void serialize(A& a, DetailedFrameSpec& x) {
+  a.quantity("side_frame_mass", x.side_frame_mass, dim::mass);
+  a.quantity("side_frame_length", x.side_frame_length, dim::length);
+  a.quantity("side_frame_height", x.side_frame_height, dim::length);
+  a.quantity("vertical_stiffness", x.vertical_stiffness, dim::stiffness);
+  a.quantity("lateral_stiffness", x.lateral_stiffness, dim::stiffness);
+  a.quantity("longitudinal_stiffness", x.longitudinal_stiffness, dim::stiffness);
+  a.quantity("vertical_damping", x.vertical_damping, dim::damping);
+  a.quantity("lateral_damping", x.lateral_damping, dim::damping);
+  a.quantity("longitudinal_damping", x.longitudinal_damping, dim::damping);
+  a.quantity("tilt_stiffness", x.tilt_stiffness, dim::rotational_stiffness);
+  a.quantity("warp_stiffness", x.warp_stiffness, dim::rotational_stiffness);
+  a.quantity("tilt_damping", x.tilt_damping, dim::rotational_damping);
+  a.quantity("warp_damping", x.warp_damping, dim::rotational_damping);
+  a.quantity("lateral_stop", x.lateral_stop, dim::length);
+  a.quantity("lift_stop", x.lift_stop, dim::length);
+  a.quantity("stop_stiffness", x.stop_stiffness, dim::stiffness);
+}
+
+template <class A>
 void serialize(A& a, BogieSpec& x) {
   a.string("kind", x.kind);
   a.quantity("wheelbase", x.wheelbase, dim::length, kRequired);
+  a.string("frame_model", x.frame_model);
   a.mapping("frame", x.frame);
   a.mapping("primary", x.primary);
+  a.mapping("detailed", x.detailed);
 }
 
 template <class A>
@@ -1530,6 +1552,56 @@ void validate(const Scenario& s, const ReadContext& ctx) {
   v.positive("vehicle.bogie.primary.longitudinal_stop", ps.longitudinal_stop, length);
   v.positive("vehicle.bogie.primary.lateral_stop", ps.lateral_stop, length);
 
+  if (bg.frame_model != "simplified" && bg.frame_model != "detailed") {
+    v.fail_at("vehicle.bogie.frame_model",
+              "'" + bg.frame_model + "' is not a frame model (expected simplified or detailed)");
+  }
+  if (bg.is_detailed()) {
+    if (bg.kind != "three-piece") {
+      v.fail_at("vehicle.bogie.frame_model",
+                "detailed is a three-piece bogie's model (expected vehicle.bogie.kind: three-piece)");
+    }
+    const DetailedFrameSpec& d = bg.detailed;
+    const std::string p = "vehicle.bogie.detailed.";
+    if (!(d.side_frame_mass > 0 && 2 * d.side_frame_mass < bg.frame.mass)) {
+      v.out_of_range(p + "side_frame_mass", d.side_frame_mass, dim::mass,
+                     "0 kg < side_frame_mass < frame.mass / 2 = " +
+                         format_bound(bg.frame.mass / 2, dim::mass) + ", the bolster gets the rest");
+    }
+    v.positive(p + "side_frame_length", d.side_frame_length, length);
+    v.positive(p + "side_frame_height", d.side_frame_height, length);
+    v.positive(p + "vertical_stiffness", d.vertical_stiffness, dim::stiffness);
+    v.positive(p + "lateral_stiffness", d.lateral_stiffness, dim::stiffness);
+    v.positive(p + "longitudinal_stiffness", d.longitudinal_stiffness, dim::stiffness);
+    v.non_negative(p + "vertical_damping", d.vertical_damping, dim::damping);
+    v.non_negative(p + "lateral_damping", d.lateral_damping, dim::damping);
+    v.non_negative(p + "longitudinal_damping", d.longitudinal_damping, dim::damping);
+    v.positive(p + "tilt_stiffness", d.tilt_stiffness, dim::rotational_stiffness);
+    v.positive(p + "warp_stiffness", d.warp_stiffness, dim::rotational_stiffness);
+    v.non_negative(p + "tilt_damping", d.tilt_damping, dim::rotational_damping);
+    v.non_negative(p + "warp_damping", d.warp_damping, dim::rotational_damping);
+    v.positive(p + "lateral_stop", d.lateral_stop, length);
+    v.positive(p + "lift_stop", d.lift_stop, length);
+    v.positive(p + "stop_stiffness", d.stop_stiffness, dim::stiffness);
+    // The bolster takes the frame's inertia less the side frames': it must
+    // still be a rigid body's.
+    const Inertia rest = detailed_frame_parts(bg, veh.wheelset).front().inertia;
+    const double lo = std::min({rest.ixx, rest.iyy, rest.izz});
+    const bool triangle = rest.ixx <= rest.iyy + rest.izz && rest.iyy <= rest.ixx + rest.izz &&
+                          rest.izz <= rest.ixx + rest.iyy;
+    if (!(lo > 0) || !triangle) {
+      v.fail_at(p + "side_frame_length",
+                "side frames of " + format_quantity(d.side_frame_mass, dim::mass) + ", " +
+                    format_quantity(d.side_frame_length, length) + " x " +
+                    format_quantity(d.side_frame_height, length) +
+                    " leave the bolster no rigid body's inertia (ixx, iyy, izz = " +
+                    format_quantity(rest.ixx, dim::inertia) + ", " +
+                    format_quantity(rest.iyy, dim::inertia) + ", " +
+                    format_quantity(rest.izz, dim::inertia) +
+                    ") (expected lighter or shorter side frames, or a larger frame.inertia)");
+    }
+  }
+
   const WheelsetSpec& ws = veh.wheelset;
   v.positive("vehicle.wheelset.mass", ws.mass, dim::mass);
   validate_inertia(v, "vehicle.wheelset.inertia", ws.inertia);
@@ -1634,7 +1706,9 @@ void check_limits(const Scenario& s, const Validator& v, const ScenarioLimits& l
   // vehicle's bodies, and each sleeper with its four fasteners (sleepers can
   // come loose as rigid bodies). Counted as world_build.cpp lays them.
   const TrackSpec& tr = s.track;
-  const double vehicle_bodies = (s.vehicle.body ? 1 : 0) + s.bogie_count() + s.wheelset_count();
+  const double vehicle_bodies = (s.vehicle.body ? 1 : 0) +
+                                s.bogie_count() * (s.vehicle.bogie.is_detailed() ? 3 : 1) +
+                                s.wheelset_count();
   const double span = tr.length - tr.sleepers.width / 2 - tr.sleepers.first_position;
   const double sleepers = span >= 0 ? std::floor(span / tr.sleepers.spacing) + 1 : 0;
   const double per_sleeper = tr.fasteners.enabled ? 5 : 1;
@@ -1717,6 +1791,11 @@ std::vector<std::string> followable_bodies(const Scenario& s) {
   for (int i = 1; i <= s.bogie_count(); ++i) {
     names.emplace_back("bogie_");
     names.back() += std::to_string(i);
+    if (!s.vehicle.bogie.is_detailed()) continue;
+    // The detailed frame model's side frames (bogie_1 is its bolster).
+    const std::string bolster = names.back();
+    names.push_back(bolster + ".side_frame_left");
+    names.push_back(bolster + ".side_frame_right");
   }
   for (int i = 1; i <= s.wheelset_count(); ++i) {
     names.emplace_back("wheelset_");

@@ -71,7 +71,7 @@ struct NamedDimension {
   std::string_view noun;
 };
 
-constexpr std::array<NamedDimension, 20> kNamedDimensions{{
+constexpr std::array<NamedDimension, 21> kNamedDimensions{{
     {dim::none, "", "a plain number"},
     {dim::mass, "kg", "a mass"},
     {dim::length, "m", "a length"},
@@ -87,6 +87,7 @@ constexpr std::array<NamedDimension, 20> kNamedDimensions{{
     {dim::pressure, "Pa", "a pressure"},
     {dim::torque, "N*m", "a torque or energy"},
     {dim::rotational_damping, "N*m*s/rad", "a rotational damping coefficient"},
+    {dim::rotational_stiffness, "N*m/rad", "a rotational stiffness"},
     {dim::hc_damping, "s/m", "an inverse velocity"},
     {dim::impulse, "N*s", "an impulse"},
     {kPower, "W", "a power"},

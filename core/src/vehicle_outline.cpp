@@ -14,12 +14,37 @@ ScenePart cylinder(double radius, double half_length, const Vec3& offset) {
   return {ScenePart::Kind::CylinderY, Vec3(radius, half_length, radius), offset};
 }
 
-// y of a side frame's centre line: over the axle boxes, inside the frame's width.
-double side_frame_y(const FrameSpec& fr, const WheelsetSpec& ws) {
+double side_frame_y(const FrameSpec& fr, const WheelsetSpec& ws) { return side_frame_offset(fr, ws); }
+
+}  // namespace
+
+// Over the axle boxes, inside the frame's width.
+double side_frame_offset(const FrameSpec& fr, const WheelsetSpec& ws) {
   return std::min(ws.axle_box_spacing / 2, fr.width / 2 - std::min(kSideFrameWidth, fr.width / 4) / 2);
 }
 
-}  // namespace
+std::vector<FrameBodyPart> detailed_frame_parts(const BogieSpec& bg, const WheelsetSpec& ws) {
+  const FrameSpec& fr = bg.frame;
+  const DetailedFrameSpec& d = bg.detailed;
+  const std::vector<ScenePart> h = bogie_frame_parts(fr, ws);  // left, right side frame, transom
+  const double y = side_frame_offset(fr, ws);
+  // A side frame as a uniform box; all three centres of gravity at the
+  // frame's height and x, the side frames symmetric: the frame's CG holds.
+  const double m = d.side_frame_mass, a = d.side_frame_length, b = 2 * h[0].half_extents.y(),
+               c = d.side_frame_height;
+  const Inertia side{m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12};
+  // Parallel axis: the side frames sit y off the CG, so they add m y^2 to roll and yaw.
+  const Inertia bolster{fr.inertia.ixx - 2 * (side.ixx + m * y * y), fr.inertia.iyy - 2 * side.iyy,
+                        fr.inertia.izz - 2 * (side.izz + m * y * y)};
+  std::vector<FrameBodyPart> out;
+  out.push_back({"", fr.mass - 2 * m, bolster, Vec3::Zero(), {h[2]}});
+  for (int i = 0; i < 2; ++i) {
+    ScenePart p = h[size_t(i)];
+    p.offset = Vec3::Zero();
+    out.push_back({i == 0 ? ".side_frame_left" : ".side_frame_right", m, side, h[size_t(i)].offset, {p}});
+  }
+  return out;
+}
 
 std::vector<ScenePart> wheelset_parts(const WheelsetSpec& ws) {
   std::vector<ScenePart> parts = {cylinder(kAxleRadius, ws.axle_box_spacing / 2 + kAxleOverhang, Vec3::Zero())};

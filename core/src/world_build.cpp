@@ -81,7 +81,7 @@ int World::Impl::add_body(const std::string& name, BodyRole role, double mass,
   dynamics->addRigidBody(body.get(), grp, mask);
   body->setFriction(1.0);  // Bullet multiplies frictions: the track material's friction governs
   body->setUserIndex(int(role == BodyRole::Wheelset ? ObjectKind::wheelset
-                         : role == BodyRole::BogieFrame ? ObjectKind::frame : ObjectKind::body));
+                         : role == BodyRole::CarBody ? ObjectKind::body : ObjectKind::frame));
   rigid.push_back(std::move(body));
   infos.push_back({name, role, mass});
   return int(rigid.size()) - 1;
@@ -468,10 +468,18 @@ void World::Impl::build_vehicle() {
   // Bogies front (larger x) to back; wheelsets front to back.
   for (int i = 0; i < n_bogies; ++i) {
     const double bx = n_bogies == 1 ? xc : xc + (i == 0 ? 0.5 : -0.5) * v.body->bogie_centres;
-    const int frame = add_body("bogie_" + std::to_string(i + 1), BodyRole::BogieFrame, fr.mass,
-                               fr.inertia, frame_shape, {bx, 0, fr.cg_height}, group::vehicle,
-                               vehicle_mask);
-    describe_body(frame, "frame", frame_mesh, frame_parts, colour_of("frame"));
+    // The seats' upper bodies, left and right: the frame, or the side
+    // frames of the detailed model.
+    std::vector<int> seat_bodies;
+    int frame = -1;
+    if (bg.is_detailed()) {
+      frame = build_detailed_frame(i, bx, seat_bodies);
+    } else {
+      frame = add_body("bogie_" + std::to_string(i + 1), BodyRole::BogieFrame, fr.mass, fr.inertia,
+                       frame_shape, {bx, 0, fr.cg_height}, group::vehicle, vehicle_mask);
+      describe_body(frame, "frame", frame_mesh, frame_parts, colour_of("frame"));
+      seat_bodies = {frame, frame};
+    }
     frames.push_back({frame});
 
     for (int j = 0; j < 2; ++j) {
@@ -486,7 +494,9 @@ void World::Impl::build_vehicle() {
       wheelsets.push_back({w});
       for (double side : {1.0, -1.0}) {
         const double ay = side * ws.axle_box_spacing / 2;
-        seat_defs.push_back({frame, w, Vec3(wx - bx, ay, ws_z - fr.cg_height), ay, seat_compression});
+        const int upper = seat_bodies[side > 0 ? 0 : 1];
+        const Vec3 upper_cg = to_eigen(rigid[size_t(upper)]->getWorldTransform().getOrigin());
+        seat_defs.push_back({upper, w, Vec3(wx, ay, ws_z) - upper_cg, ay, seat_compression});
         seats.push_back({name + (side > 0 ? ".left" : ".right"), seat_compression, seat_load});
       }
     }
@@ -575,6 +585,7 @@ std::vector<BodyId> World::bodies_with_role(BodyRole role) const {
     case BodyRole::CarBody: return impl_->car_bodies;
     case BodyRole::BogieFrame: return impl_->frames;
     case BodyRole::Wheelset: return impl_->wheelsets;
+    case BodyRole::SideFrame: return impl_->side_frames;
   }
   return {};
 }

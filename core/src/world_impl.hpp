@@ -1,6 +1,6 @@
 // Internals of World, shared by world_build.cpp (Scenario -> Bullet objects)
-// and world_step.cpp (the fixed-step loop). The only core files that include
-// Bullet are these three.
+// and world_step.cpp (the fixed-step loop), world_detailed.cpp (the
+// detailed frame model). The only core files that include Bullet are these.
 #pragma once
 
 #include <memory>
@@ -97,6 +97,17 @@ struct Seat {
   double static_compression; // [m] at rest; the nest's free state lies this far above
 };
 
+// Spring nest of the detailed frame model between a side frame's spring
+// plate and the bolster end above it, coincident at rest
+// (world_detailed.cpp).
+struct Nest {
+  int bolster;               // body index
+  int side_frame;            // body index
+  Vec3 bolster_local;        // nest top in the bolster's body coordinates
+  Vec3 side_local;           // spring plate in the side frame's body coordinates
+  double static_compression; // [m] at rest
+};
+
 // Side bearer: body pad above frame pad, coincident at rest.
 struct SideBearer {
   int car_body;
@@ -150,7 +161,8 @@ struct World::Impl {
   // Source of each of scene.dynamic_objects' pose: (body index, -1) for a
   // vehicle body, (-1, sleeper index) for a breakable sleeper.
   std::vector<std::pair<int, int>> dynamic_sources;
-  std::vector<BodyId> wheelsets, frames, car_bodies;
+  std::vector<BodyId> wheelsets, frames, car_bodies, side_frames;
+  std::vector<Nest> nests;   // detailed frame model: two per bogie
   std::unique_ptr<WheelRailContact> contact;
   std::unique_ptr<ProgressiveSpring> primary;
   std::vector<Seat> seat_defs;
@@ -221,6 +233,11 @@ struct World::Impl {
   void apply_suspension();
   void apply_external_forces();
   void apply_guide();
+  // Detailed frame model (world_detailed.cpp): the side frames and the
+  // bolster's spring nests of the bogie at x = bx; returns the bolster.
+  int build_detailed_frame(int bogie, double bx, std::vector<int>& seat_bodies);
+  void apply_nests();
+  double nest_energy() const;
   void check_state() const;
 };
 

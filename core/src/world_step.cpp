@@ -538,6 +538,7 @@ double World::mechanical_energy() const {
       if (c > 0) e += 0.5 * link.side_bearer_stiffness * c * c;
     }
   }
+  e += w.nest_energy();  // detailed frame model's spring nests
   // Hertz wheel-rail and Bullet's compliant contacts store < 1 J: not counted.
   return e;
 }
@@ -568,6 +569,7 @@ void World::step() {
   w.update_hand_over();
   const auto t1 = Clock::now();
   w.apply_suspension();
+  w.apply_nests();  // detailed frame model only (world_detailed.cpp)
   w.apply_external_forces();
   w.apply_guide();
   const auto t2 = Clock::now();

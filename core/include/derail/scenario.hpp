@@ -206,11 +206,42 @@ struct FrameSpec {
   double height = 0.5;             // [m]
 };
 
+// The detailed frame model of a three-piece bogie (docs/model.md, "Detailed
+// frame model"): the frame of FrameSpec split into a bolster and two side
+// frames; each side frame rests on its two axle boxes through the primary
+// seats, the bolster on the side frames' spring plates through one spring
+// nest each (the secondary suspension, with friction-wedge damping). The
+// study gives none of these values: all are assumptions.
+struct DetailedFrameSpec {
+  double side_frame_mass = 450;          // [kg] each; the bolster gets the rest of frame.mass
+  double side_frame_length = 2.4;        // [m] of the box its own inertia is computed from
+  double side_frame_height = 0.35;       // [m] (its width: the H outline's side frame, 0.25 m)
+  // Spring nest (per side frame), in the side frame's axes.
+  double vertical_stiffness = 3e6;       // [N/m] compression only
+  double lateral_stiffness = 1.5e6;      // [N/m] coil shear
+  double longitudinal_stiffness = 20e6;  // [N/m] bolster held in the side frame window by the wedges
+  double vertical_damping = 20e3;        // [N*s/m] friction wedges, equivalent viscous
+  double lateral_damping = 10e3;         // [N*s/m]
+  double longitudinal_damping = 10e3;    // [N*s/m]
+  double tilt_stiffness = 50e3;          // [N*m/rad] roll and pitch, from the nest's footprint
+  double warp_stiffness = 1e6;           // [N*m/rad] yaw of bolster against side frame
+  double tilt_damping = 500;             // [N*m*s/rad]
+  double warp_damping = 5e3;             // [N*m*s/rad]
+  double lateral_stop = 0.020;           // [m] gib clearance either way
+  double lift_stop = 0.040;              // [m] bolster lift off the nest before the wedges hold it
+  double stop_stiffness = 200e6;         // [N/m] gibs and lift stop
+};
+
 struct BogieSpec {
   std::string kind;                // "welded" or "three-piece" (informational)
   double wheelbase = 0;            // [m]
+  // "simplified": one rigid body per frame (the study's simplified frame
+  // model); "detailed": bolster and two side frames (three-piece only).
+  std::string frame_model = "simplified";
   FrameSpec frame;
   PrimarySuspensionSpec primary;
+  DetailedFrameSpec detailed;      // used with frame_model "detailed"
+  bool is_detailed() const { return frame_model == "detailed"; }
 };
 
 // Car body to bogie: centre pivot (ball joint) plus two side bearers.

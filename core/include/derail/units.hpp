@@ -34,6 +34,7 @@ inline constexpr Dimension inertia{1, 2, 0, 0};           // kg*m^2
 inline constexpr Dimension pressure{1, -1, -2, 0};        // Pa
 inline constexpr Dimension torque{1, 2, -2, 0};           // N*m
 inline constexpr Dimension rotational_damping{1, 2, -1, -1};  // N*m*s/rad
+inline constexpr Dimension rotational_stiffness{1, 2, -2, -1};  // N*m/rad
 inline constexpr Dimension hc_damping{0, -1, 1, 0};       // s/m (Hunt-Crossley alpha)
 inline constexpr Dimension impulse{1, 1, -1, 0};          // N*s
 }  // namespace dim

@@ -35,6 +35,29 @@ std::vector<ScenePart> wheelset_parts(const WheelsetSpec& ws);
 // barriers that a real frame clears.
 std::vector<ScenePart> bogie_frame_parts(const FrameSpec& fr, const WheelsetSpec& ws);
 
+// One body of the detailed frame model (docs/model.md, "Detailed frame
+// model"), at rest: its mass, principal inertia about its own centre of
+// gravity, where that lies from the simplified frame's centre of gravity,
+// and its solid parts (its share of bogie_frame_parts' H) in its own axes.
+struct FrameBodyPart {
+  std::string suffix;  // "" for the bolster, ".side_frame_left", ".side_frame_right"
+  double mass = 0;
+  Inertia inertia;
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  std::vector<ScenePart> parts;
+};
+
+// Bolster, left and right side frame. The side frames' inertias are those
+// of uniform boxes (bogie.detailed side_frame_*); the bolster takes the
+// rest of the mass and the rest of the inertia, so that the three together
+// have the frame's mass, centre of gravity and inertia about it exactly.
+// The bolster's inertia may come out negative or break the triangle
+// inequality for implausible side frames: the loader rejects those.
+std::vector<FrameBodyPart> detailed_frame_parts(const BogieSpec& bg, const WheelsetSpec& ws);
+
+// y of the side frames' centre lines (the H outline's side frames).
+double side_frame_offset(const FrameSpec& fr, const WheelsetSpec& ws);
+
 // One solid part of the vehicle standing on straight track: it occupies
 // y_min..y_max (track y) from z_bottom (above the rail top) upwards.
 struct OutlinePart {

@@ -21,7 +21,9 @@
 
 namespace derail {
 
-enum class BodyRole { CarBody, BogieFrame, Wheelset };
+// BogieFrame: the frame of the simplified model, the bolster of the
+// detailed one (docs/model.md, "Detailed frame model"); SideFrame: its side frames.
+enum class BodyRole { CarBody, BogieFrame, Wheelset, SideFrame };
 
 // Index into World::bodies(); stable for the life of the world.
 struct BodyId {
@@ -30,7 +32,8 @@ struct BodyId {
 };
 
 struct BodyInfo {
-  std::string name;     // "body", "bogie_1", "wheelset_3" (front to back)
+  std::string name;     // "body", "bogie_1", "wheelset_3" (front to back),
+                        // "bogie_1.side_frame_left" (detailed frame model)
   BodyRole role;
   double mass;          // [kg]
 };

@@ -1,4 +1,4 @@
-# expect: --set:1:15: vehicle.bogie.frmae: unknown key (expected one of: kind, wheelbase, frame, primary)
+# expect: --set:1:15: vehicle.bogie.frmae: unknown key (expected one of: kind, wheelbase, frame_model, frame, primary, detailed)
 # A --set path with a misspelt key.
 # arg: --set
 # arg: vehicle.bogie.frmae.mass=2 t

@@ -1,4 +1,4 @@
-# expect: <file>:12:5: vehicle.bogie.wheelbse: unknown key (expected one of: kind, wheelbase, frame, primary)
+# expect: <file>:12:5: vehicle.bogie.wheelbse: unknown key (expected one of: kind, wheelbase, frame_model, frame, primary, detailed)
 # A misspelt key deep in the vehicle.
 name: corpus-base
 simulation:
