@@ -566,7 +566,7 @@ TEST(ScenarioErrors, UnknownKey) {
             "containment, cameras, instruments, instrument_rate, filters, expect)");
   EXPECT_EQ(Error(Edit(kMinimal, "    wheelbase: 1.8 m", "    wheelbse: 1.8 m")),
             "bad.yaml:10:5: vehicle.bogie.wheelbse: unknown key (expected one of: kind, "
-            "wheelbase, frame, primary)");
+            "wheelbase, frame_model, frame, primary, detailed)");
   EXPECT_EQ(Error(Edit(kMinimal, "{stiffness: 1 MN/m}", "{stiffness: 1 MN/m, free: 1 m}")),
             "bad.yaml:16:31: vehicle.bogie.primary.coils[0].free: unknown key (expected one "
             "of: stiffness, free_length, solid_height)");
@@ -1016,7 +1016,7 @@ TEST(ScenarioOverrides, ErrorsPointIntoTheOverride) {
             "m/s)");
   EXPECT_EQ(Error(kMinimal, {parse_override("vehicle.bogie.frmae.mass=3 t")}),
             "--set:1:15: vehicle.bogie.frmae: unknown key (expected one of: kind, wheelbase, "
-            "frame, primary)");
+            "frame_model, frame, primary, detailed)");
   EXPECT_EQ(Error(kMinimal, {parse_override("vehicle.body.mass=5 t")}),
             "--set:1:9: vehicle.body.inertia: missing required key (expected a mapping with "
             "required keys ixx, iyy, izz)");
