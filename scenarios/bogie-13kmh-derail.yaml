@@ -87,8 +87,9 @@ cameras:
 
 # Virtual instruments (docs/outputs.md: instruments.csv, metrics.csv). The
 # study put accelerometers on the bolster; in the simplified frame model the
-# bolster is lumped into the frame body bogie_1, so the accelerometer sits at
-# its centre of gravity (assumption: the study gives no mounting point).
+# bolster is lumped into the frame body bogie_1 (in the detailed model bogie_1
+# is the bolster itself), so the accelerometer sits at its centre of gravity
+# (assumption: the study gives no mounting point).
 # Trackers at the frame's front end (x = +1.3 m, half the 2600 mm length)
 # and centre (assumption: points).
 instruments:

@@ -208,6 +208,23 @@ Numbers AllNumbers(const Scenario& s) {
   n.emplace_back("vehicle.bogie.primary.lift_stop", p.lift_stop);
   n.emplace_back("vehicle.bogie.primary.longitudinal_stop", p.longitudinal_stop);
   n.emplace_back("vehicle.bogie.primary.lateral_stop", p.lateral_stop);
+  const DetailedFrameSpec& dm = v.bogie.detailed;
+  n.emplace_back("vehicle.bogie.detailed.side_frame_mass", dm.side_frame_mass);
+  n.emplace_back("vehicle.bogie.detailed.side_frame_length", dm.side_frame_length);
+  n.emplace_back("vehicle.bogie.detailed.side_frame_height", dm.side_frame_height);
+  n.emplace_back("vehicle.bogie.detailed.vertical_stiffness", dm.vertical_stiffness);
+  n.emplace_back("vehicle.bogie.detailed.lateral_stiffness", dm.lateral_stiffness);
+  n.emplace_back("vehicle.bogie.detailed.longitudinal_stiffness", dm.longitudinal_stiffness);
+  n.emplace_back("vehicle.bogie.detailed.vertical_damping", dm.vertical_damping);
+  n.emplace_back("vehicle.bogie.detailed.lateral_damping", dm.lateral_damping);
+  n.emplace_back("vehicle.bogie.detailed.longitudinal_damping", dm.longitudinal_damping);
+  n.emplace_back("vehicle.bogie.detailed.tilt_stiffness", dm.tilt_stiffness);
+  n.emplace_back("vehicle.bogie.detailed.warp_stiffness", dm.warp_stiffness);
+  n.emplace_back("vehicle.bogie.detailed.tilt_damping", dm.tilt_damping);
+  n.emplace_back("vehicle.bogie.detailed.warp_damping", dm.warp_damping);
+  n.emplace_back("vehicle.bogie.detailed.lateral_stop", dm.lateral_stop);
+  n.emplace_back("vehicle.bogie.detailed.lift_stop", dm.lift_stop);
+  n.emplace_back("vehicle.bogie.detailed.stop_stiffness", dm.stop_stiffness);
   const auto& w = v.wheelset;
   n.emplace_back("vehicle.wheelset.mass", w.mass);
   Add(n, "vehicle.wheelset.inertia", w.inertia);
@@ -291,6 +308,7 @@ std::vector<std::pair<std::string, std::string>> AllStrings(const Scenario& s) {
       {"track.rail.profile", s.track.rail.profile.path},
       {"vehicle.name", s.vehicle.name},
       {"vehicle.bogie.kind", s.vehicle.bogie.kind},
+      {"vehicle.bogie.frame_model", s.vehicle.bogie.frame_model},
       {"vehicle.wheelset.profile", s.vehicle.wheelset.profile.path}};
   if (s.derailment_device) out.push_back({"derailment_device.side", s.derailment_device->side});
   for (std::size_t i = 0; i < s.containment.size(); ++i)
@@ -1091,8 +1109,9 @@ vehicle:
       side_bearer_gap: 1 mm
       pivot_yaw_damping: 100 N*m*s/rad
   bogie:
-    kind: welded
+    kind: three-piece
     wheelbase: 1.9 m
+    frame_model: detailed
     frame:
       mass: 2 t
       inertia: {ixx: 1600 kg*m^2, iyy: 1200 kg*m^2, izz: 2600 kg*m^2}
@@ -1113,6 +1132,23 @@ vehicle:
       lift_stop: 45 mm
       longitudinal_stop: 12 mm
       lateral_stop: 30 mm
+    detailed:
+      side_frame_mass: 400 kg
+      side_frame_length: 2.3 m
+      side_frame_height: 0.3 m
+      vertical_stiffness: 2.5 MN/m
+      lateral_stiffness: 1.2 MN/m
+      longitudinal_stiffness: 15 MN/m
+      vertical_damping: 18 kN*s/m
+      lateral_damping: 9 kN*s/m
+      longitudinal_damping: 8 kN*s/m
+      tilt_stiffness: 40 kN*m/rad
+      warp_stiffness: 0.8 MN*m/rad
+      tilt_damping: 400 N*m*s/rad
+      warp_damping: 4 kN*m*s/rad
+      lateral_stop: 15 mm
+      lift_stop: 30 mm
+      stop_stiffness: 150 kN/mm
   wheelset:
     mass: 1269.5 kg
     inertia: {ixx: 710 kg*m^2, iyy: 121 kg*m^2, izz: 711 kg*m^2}
