@@ -112,13 +112,38 @@ TEST(DetailedFrame, StandingBogieCarriesItsWeightOnEveryWheelAndStaysPut) {
       for (size_t s = 0; s < 2; ++s) mean[2 * k + s] += w.wheel_contacts()[k].wheel[s].vertical_force / double(n);
   }
   for (size_t i = 0; i < 4; ++i) EXPECT_NEAR(mean[i], weight / 4, 0.02 * weight / 4) << "wheel " << i;
-  // Built at rest on its springs: nothing moves by more than 1 mm or 1 mrad.
+  // Built at rest on its springs: nothing moves by more than 0.01 mm or 0.01 mrad
+  // (a nest compresses 1.1 mm under the bolster).
   for (size_t i = 0; i < w.bodies().size(); ++i) {
     const BodyState s = w.state({int(i)});
     ASSERT_TRUE(s.position.allFinite() && s.velocity.allFinite()) << w.bodies()[i].name;
-    EXPECT_LT((s.position - start[i].position).norm(), 1e-3) << w.bodies()[i].name;
-    EXPECT_LT(s.orientation.angularDistance(start[i].orientation), 1e-3) << w.bodies()[i].name;
-    EXPECT_LT(s.velocity.norm(), 1e-3) << w.bodies()[i].name;
+    EXPECT_LT((s.position - start[i].position).norm(), 1e-5) << w.bodies()[i].name;
+    EXPECT_LT(s.orientation.angularDistance(start[i].orientation), 1e-5) << w.bodies()[i].name;
+    EXPECT_LT(s.velocity.norm(), 1e-4) << w.bodies()[i].name;
+  }
+}
+
+TEST(DetailedFrame, SpringNestsDeflectAsByHand) {
+  // A load on the standing bolster: the two nests share it, so the bolster
+  // moves against the side frames by F / (2 k), down under a vertical load
+  // and sideways (within the gibs) under a lateral one.
+  for (const Vec3& load : {Vec3(0, 0, -10e3), Vec3(0, 5e3, 0)}) {
+    const Scenario sc = test::load("bogie-27kmh-straight.yaml", {kDetailed, {"vehicle.speed", "0 m/s"}});
+    World w(sc);
+    const BodyId bolster = w.bodies_with_role(BodyRole::BogieFrame).front();
+    const auto side = w.bodies_with_role(BodyRole::SideFrame);
+    auto relative = [&] {
+      return Vec3(w.state(bolster).position - (w.state(side[0]).position + w.state(side[1]).position) / 2);
+    };
+    const Vec3 before = relative();
+    w.set_external_force(bolster, load);
+    while (w.time() < 0.5) w.step();
+    const DetailedFrameSpec& d = sc.vehicle.bogie.detailed;
+    const double k = load.z() != 0 ? d.vertical_stiffness : d.lateral_stiffness;
+    const Vec3 expected = load / (2 * k);
+    const Vec3 moved = relative() - before;
+    EXPECT_NEAR(moved.norm(), expected.norm(), 0.02 * expected.norm()) << load.transpose();
+    EXPECT_GT(moved.dot(expected), 0.99 * moved.norm() * expected.norm()) << "direction " << moved.transpose();
   }
 }
 
