@@ -469,6 +469,9 @@ void serialize(A& a, DetailedFrameSpec& x) {
   a.quantity("lateral_stop", x.lateral_stop, dim::length);
   a.quantity("lift_stop", x.lift_stop, dim::length);
   a.quantity("stop_stiffness", x.stop_stiffness, dim::stiffness);
+  a.quantity("tilt_stop", x.tilt_stop, dim::angle);
+  a.quantity("warp_stop", x.warp_stop, dim::angle);
+  a.quantity("rotation_stop_stiffness", x.rotation_stop_stiffness, dim::rotational_stiffness);
 }
 
 template <class A>
@@ -1583,6 +1586,9 @@ void validate(const Scenario& s, const ReadContext& ctx) {
     v.positive(p + "lateral_stop", d.lateral_stop, length);
     v.positive(p + "lift_stop", d.lift_stop, length);
     v.positive(p + "stop_stiffness", d.stop_stiffness, dim::stiffness);
+    v.range(p + "tilt_stop", d.tilt_stop, dim::angle, 0.0, false, 0.5, false);
+    v.range(p + "warp_stop", d.warp_stop, dim::angle, 0.0, false, 0.5, false);
+    v.positive(p + "rotation_stop_stiffness", d.rotation_stop_stiffness, dim::rotational_stiffness);
     // The bolster takes the frame's inertia less the side frames': it must
     // still be a rigid body's.
     const Inertia rest = detailed_frame_parts(bg, veh.wheelset).front().inertia;

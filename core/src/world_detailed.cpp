@@ -101,9 +101,14 @@ void World::Impl::apply_nests() {
                  -p.lateral_stiffness * x.d.y() - p.lateral_damping * x.dv.y() +
                      stop_force(x.d.y(), p.lateral_stop, p.stop_stiffness),
                  fz);
-    const Vec3 torque(-p.tilt_stiffness * x.tilt.x() - p.tilt_damping * x.spin.x(),
-                      -p.tilt_stiffness * x.tilt.y() - p.tilt_damping * x.spin.y(),
-                      -p.warp_stiffness * x.tilt.z() - p.warp_damping * x.spin.z());
+    // Tilt and warp: the nest's springs, then the window's columns.
+    const double ks = p.rotation_stop_stiffness;
+    const Vec3 torque(-p.tilt_stiffness * x.tilt.x() - p.tilt_damping * x.spin.x() +
+                          stop_force(x.tilt.x(), p.tilt_stop, ks),
+                      -p.tilt_stiffness * x.tilt.y() - p.tilt_damping * x.spin.y() +
+                          stop_force(x.tilt.y(), p.tilt_stop, ks),
+                      -p.warp_stiffness * x.tilt.z() - p.warp_damping * x.spin.z() +
+                          stop_force(x.tilt.z(), p.warp_stop, ks));
     const Vec3 force = x.side_rotation * f;
     const Vec3 moment = x.side_rotation * torque;
     // Both at the bolster's point (as the seats act at the axle box): the
@@ -128,6 +133,9 @@ double World::Impl::nest_energy() const {
          stop_energy(x.d.y(), p.lateral_stop, p.stop_stiffness);
     e += 0.5 * (p.tilt_stiffness * (x.tilt.x() * x.tilt.x() + x.tilt.y() * x.tilt.y()) +
                 p.warp_stiffness * x.tilt.z() * x.tilt.z());
+    const double ks = p.rotation_stop_stiffness;
+    e += stop_energy(x.tilt.x(), p.tilt_stop, ks) + stop_energy(x.tilt.y(), p.tilt_stop, ks) +
+         stop_energy(x.tilt.z(), p.warp_stop, ks);
   }
   return e;
 }

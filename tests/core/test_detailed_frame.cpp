@@ -166,6 +166,24 @@ TEST(DetailedFrame, EnergyNeverRisesInFreeRunningOrThroughTheDerailment) {
   for (const BodyId s : side) EXPECT_LT((w.state(s).position - b.position).norm(), 1.2);
 }
 
+TEST(DetailedFrame, TheWindowKeepsTheSideFramesWithTheDerailedBolster) {
+  // The bolster tilts and warps against a side frame freely within the
+  // window's stops (2 deg), then 5 MN*m/rad holds it: through the whole
+  // derailment the parts stay within a few degrees of each other (without
+  // the stops the bolster rolled 0.15 rad against an upright side frame).
+  const Scenario sc = test::load("bogie-27kmh-derail.yaml", {kDetailed});
+  World w(sc);
+  const BodyId bolster = w.bodies_with_role(BodyRole::BogieFrame).front();
+  double worst = 0;
+  while (w.time() < sc.simulation.duration - 1e-9) {
+    w.step();
+    for (const BodyId s : w.bodies_with_role(BodyRole::SideFrame))
+      worst = std::max(worst, w.state(s).orientation.angularDistance(w.state(bolster).orientation));
+  }
+  EXPECT_GT(worst, sc.vehicle.bogie.detailed.tilt_stop) << "the stops were never reached";
+  EXPECT_LT(worst, 0.08);
+}
+
 TEST(DetailedFrame, TwoRunsAreByteIdenticalAndDifferFromTheSimplifiedModel) {
   const std::vector<Override> o1s = {{"simulation.duration", "1.0 s"}};
   std::vector<Override> detailed = o1s;

@@ -225,6 +225,9 @@ Numbers AllNumbers(const Scenario& s) {
   n.emplace_back("vehicle.bogie.detailed.lateral_stop", dm.lateral_stop);
   n.emplace_back("vehicle.bogie.detailed.lift_stop", dm.lift_stop);
   n.emplace_back("vehicle.bogie.detailed.stop_stiffness", dm.stop_stiffness);
+  n.emplace_back("vehicle.bogie.detailed.tilt_stop", dm.tilt_stop);
+  n.emplace_back("vehicle.bogie.detailed.warp_stop", dm.warp_stop);
+  n.emplace_back("vehicle.bogie.detailed.rotation_stop_stiffness", dm.rotation_stop_stiffness);
   const auto& w = v.wheelset;
   n.emplace_back("vehicle.wheelset.mass", w.mass);
   Add(n, "vehicle.wheelset.inertia", w.inertia);
@@ -1149,6 +1152,9 @@ vehicle:
       lateral_stop: 15 mm
       lift_stop: 30 mm
       stop_stiffness: 150 kN/mm
+      tilt_stop: 3 deg
+      warp_stop: 2.5 deg
+      rotation_stop_stiffness: 4 MN*m/rad
   wheelset:
     mass: 1269.5 kg
     inertia: {ixx: 710 kg*m^2, iyy: 121 kg*m^2, izz: 711 kg*m^2}

@@ -230,6 +230,11 @@ struct DetailedFrameSpec {
   double lateral_stop = 0.020;           // [m] gib clearance either way
   double lift_stop = 0.040;              // [m] bolster lift off the nest before the wedges hold it
   double stop_stiffness = 200e6;         // [N/m] gibs and lift stop
+  // The side frame window's columns limit the bolster's tilt and warp
+  // against the side frame: free within these angles, then stiff.
+  double tilt_stop = 0.03490658503988659;  // [rad] 2 deg, roll and pitch
+  double warp_stop = 0.03490658503988659;  // [rad] 2 deg, yaw
+  double rotation_stop_stiffness = 5e6;  // [N*m/rad] beyond tilt_stop / warp_stop
 };
 
 struct BogieSpec {
