@@ -29,6 +29,9 @@ std::string load_error(const std::string& text, const std::vector<Override>& ove
 TEST(DetailedFrame, LoaderAcceptsTheTwoModelsAndRejectsOthers) {
   EXPECT_EQ(test::load("bogie-27kmh-derail.yaml").vehicle.bogie.frame_model, "simplified");  // default
   EXPECT_TRUE(test::load("bogie-27kmh-derail.yaml", {kDetailed}).vehicle.bogie.is_detailed());
+  // The side frames are bodies instruments and cameras can name.
+  EXPECT_NO_THROW(test::load("bogie-27kmh-derail.yaml", {kDetailed, {"instruments[0].body", "bogie_1.side_frame_left"},
+                                                         {"cameras[0].follow", "bogie_1.side_frame_right"}}));
   const std::string text = test::read_file(test::scenario_path("bogie-27kmh-derail.yaml"));
   const std::string anchor = "    kind: three-piece\n";
   const size_t at = text.find(anchor);

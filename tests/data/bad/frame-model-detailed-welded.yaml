@@ -1,0 +1,24 @@
+# expect: <file>:13:18: vehicle.bogie.frame_model: detailed is a three-piece bogie's model (expected vehicle.bogie.kind: three-piece)
+# The detailed frame model (bolster and side frames) asked of a welded bogie.
+name: corpus-base
+simulation:
+  duration: 1 s
+track:
+  rail:
+    profile: ../../../assets/profiles/60E1_1in40.prr
+vehicle:
+  speed: 10 m/s
+  bogie:
+    kind: welded
+    frame_model: detailed
+    wheelbase: 1.8 m
+    frame:
+      mass: 1900 kg
+      inertia: {ixx: 1500 kg*m^2, iyy: 1100 kg*m^2, izz: 2500 kg*m^2}
+    primary:
+      coils:
+        - {stiffness: 1 MN/m}
+  wheelset:
+    mass: 1200 kg
+    inertia: {ixx: 700 kg*m^2, iyy: 120 kg*m^2, izz: 700 kg*m^2}
+    profile: ../../../assets/profiles/S1002.prw
