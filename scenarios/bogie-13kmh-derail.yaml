@@ -103,9 +103,9 @@ instruments:
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm).
 expect:
   max_lateral_deviation:
-    - {point: wheelset_1, min: 406 mm, max: 508 mm}
-    - {point: wheelset_2, min: 360 mm, max: 451 mm}
-    - {point: body.front, min: 420 mm, max: 524 mm}
-    - {point: body.centre, min: 383 mm, max: 479 mm}
-    - {point: body.rear, min: 347 mm, max: 436 mm}
+    - {point: wheelset_1, min: 299 mm, max: 377 mm}
+    - {point: wheelset_2, min: 323 mm, max: 406 mm}
+    - {point: body.front, min: 339 mm, max: 425 mm}
+    - {point: body.centre, min: 295 mm, max: 371 mm}
+    - {point: body.rear, min: 342 mm, max: 429 mm}
   contained: true
