@@ -43,8 +43,9 @@ Trajectory read_trajectory(const std::string& run_dir, const std::string& body) 
   for (int row = 2; std::getline(in, line); ++row) {
     const std::vector<std::string> cells = split(line);
     const std::string where = path + ":" + std::to_string(row);
-    if (cells.size() != header.size()) throw CompareError(where + ": " + std::to_string(cells.size()) +
-                                                          " columns, the header has " + std::to_string(header.size()));
+    if (cells.size() != header.size())
+      throw CompareError(where + ": " + std::to_string(cells.size()) + " columns, the header has " +
+                         std::to_string(header.size()));
     t.t.push_back(number(cells[0], where));
     t.x.push_back(number(cells[size_t(ix)], where));
     t.y.push_back(number(cells[size_t(iy)], where));
@@ -82,8 +83,10 @@ RunComparison compare_trajectories(const Trajectory& a, const Trajectory& b) {
   return c;
 }
 
-RunComparison compare_runs(const std::string& dir_a, const std::string& dir_b, const std::string& body) {
-  RunComparison c = compare_trajectories(read_trajectory(dir_a, body), read_trajectory(dir_b, body));
+RunComparison compare_runs(const std::string& dir_a, const std::string& dir_b,
+                           const std::string& body) {
+  RunComparison c =
+      compare_trajectories(read_trajectory(dir_a, body), read_trajectory(dir_b, body));
   c.wall_time_a = read_wall_time(dir_a);
   c.wall_time_b = read_wall_time(dir_b);
   return c;

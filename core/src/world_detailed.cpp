@@ -29,9 +29,9 @@ double stop_energy(double x, double clearance, double stiffness) {
 // Where the bolster's end stands on its nest, in the side frame's axes.
 struct NestDeflection {
   Mat3 side_rotation;
-  Vec3 top;          // the nest top on the bolster, world [m]
-  Vec3 d, dv;        // bolster point from the spring plate and its rate, side frame axes
-  Vec3 tilt, spin;   // rotation of the bolster against the side frame (small angles) and its rate
+  Vec3 top;         // the nest top on the bolster, world [m]
+  Vec3 d, dv;       // bolster point from the spring plate and its rate, side frame axes
+  Vec3 tilt, spin;  // rotation of the bolster against the side frame (small angles) and its rate
 };
 
 NestDeflection deflection(const Nest& n, const BodyState& b, const BodyState& s) {
@@ -66,8 +66,8 @@ int World::Impl::build_detailed_frame(int bogie, double bx, std::vector<int>& se
   std::vector<int> ids;
   for (const FrameBodyPart& p : parts) {
     const BodyRole role = p.suffix.empty() ? BodyRole::BogieFrame : BodyRole::SideFrame;
-    const int id = add_body(name + p.suffix, role, p.mass, p.inertia, shape_from(p.parts), cg + p.offset,
-                            group::vehicle, group::vehicle_mask);
+    const int id = add_body(name + p.suffix, role, p.mass, p.inertia, shape_from(p.parts),
+                            cg + p.offset, group::vehicle, group::vehicle_mask);
     describe_body(id, "frame", "", p.parts, kFrameColour);  // no mesh: drawn from its parts
     ids.push_back(id);
   }
@@ -94,8 +94,10 @@ void World::Impl::apply_nests() {
     // (friction-wedge damping with them); lifted beyond lift_stop the
     // wedges hold the bolster down. Across: coil shear, then the gibs.
     const double compression = n.static_compression - x.d.z();
-    double fz = compression > 0 ? std::max(0.0, p.vertical_stiffness * compression - p.vertical_damping * x.dv.z())
-                                : 0.0;
+    double fz =
+        compression > 0
+            ? std::max(0.0, p.vertical_stiffness * compression - p.vertical_damping * x.dv.z())
+            : 0.0;
     fz -= stop_force(std::min(0.0, compression), p.lift_stop, p.stop_stiffness);
     const Vec3 f(-p.longitudinal_stiffness * x.d.x() - p.longitudinal_damping * x.dv.x(),
                  -p.lateral_stiffness * x.d.y() - p.lateral_damping * x.dv.y() +
@@ -128,8 +130,10 @@ double World::Impl::nest_energy() const {
     const NestDeflection x = deflection(n, states[size_t(n.bolster)], states[size_t(n.side_frame)]);
     const double compression = n.static_compression - x.d.z();
     const double c = std::max(0.0, compression);
-    e += 0.5 * p.vertical_stiffness * c * c + stop_energy(std::min(0.0, compression), p.lift_stop, p.stop_stiffness);
-    e += 0.5 * (p.longitudinal_stiffness * x.d.x() * x.d.x() + p.lateral_stiffness * x.d.y() * x.d.y()) +
+    e += 0.5 * p.vertical_stiffness * c * c +
+         stop_energy(std::min(0.0, compression), p.lift_stop, p.stop_stiffness);
+    e += 0.5 * (p.longitudinal_stiffness * x.d.x() * x.d.x() +
+                p.lateral_stiffness * x.d.y() * x.d.y()) +
          stop_energy(x.d.y(), p.lateral_stop, p.stop_stiffness);
     e += 0.5 * (p.tilt_stiffness * (x.tilt.x() * x.tilt.x() + x.tilt.y() * x.tilt.y()) +
                 p.warp_stiffness * x.tilt.z() * x.tilt.z());
