@@ -143,6 +143,23 @@ TEST(DetailedFrame, StandingBogieCarriesItsWeightOnEveryWheelAndStaysPut) {
   }
 }
 
+TEST(DetailedFrame, WagonOnDetailedBogiesStandsStillOnItsNests) {
+  // The car body's share rests on each bolster's pivot and goes through the
+  // nests: built at rest, nothing moves, and every wheel carries 1/8.
+  World w(test::load("wagon-52kmh-straight.yaml", {{"vehicle.bogie.kind", "three-piece"},
+                                                    kDetailed,
+                                                    {"vehicle.speed", "0 m/s"}}));
+  ASSERT_EQ(w.bodies_with_role(BodyRole::SideFrame).size(), 4u);
+  const double weight = (5000 + 2 * 4500) * 9.80665;  // Tables 6 and 7
+  std::vector<BodyState> start;
+  for (size_t i = 0; i < w.bodies().size(); ++i) start.push_back(w.state({int(i)}));
+  while (w.time() < 1.0 - 1e-9) w.step();
+  for (const WheelsetContact& c : w.wheel_contacts())
+    for (const WheelContact& wc : c.wheel) EXPECT_NEAR(wc.vertical_force, weight / 8, 0.02 * weight / 8);
+  for (size_t i = 0; i < w.bodies().size(); ++i)
+    EXPECT_LT((w.state({int(i)}).position - start[i].position).norm(), 1e-4) << w.bodies()[i].name;
+}
+
 TEST(DetailedFrame, SpringNestsDeflectAsByHand) {
   // A load on the standing bolster: the two nests share it, so the bolster
   // moves against the side frames by F / (2 k), down under a vertical load
