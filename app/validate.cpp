@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "plot.hpp"
+#include "derail/compare.hpp"
 #include "derail/run.hpp"
 #include "derail/scenario_load.hpp"
 #include "derail/validation.hpp"
@@ -42,6 +43,20 @@ ValidateResult validate(const ValidateOptions& o) {
                    derail::load_scenario(base, {half_step(shipped)}), {}});
   cases.push_back({"bogie-27kmh-derail-no-clamps", "without tension clamps",
                    derail::load_scenario(base, {{"track.fasteners.enabled", "false"}}), {}});
+  const derail::Override detailed{"vehicle.bogie.frame_model", "detailed"};
+  cases.push_back({"bogie-27kmh-derail-detailed", "detailed frame model",
+                   derail::load_scenario(base, {detailed}), {}});
+  cases.push_back({"bogie-27kmh-derail-detailed-half-step", "detailed frame model, half the time step",
+                   derail::load_scenario(base, {detailed, half_step(shipped)}), {}});
+  const std::string slow = (fs::path(o.scenarios_dir) / "bogie-13kmh-derail.yaml").string();
+  cases.push_back({"bogie-13kmh-derail", "13 km/h, simplified frame model",
+                   derail::load_scenario(slow, {{"vehicle.bogie.frame_model", "simplified"}}), {}});
+  cases.push_back({"bogie-13kmh-derail-detailed", "13 km/h, detailed frame model",
+                   derail::load_scenario(slow, {detailed}), {}});
+  cases.push_back({"bogie-13kmh-derail-shifted", "13 km/h, simplified, wheelsets 0.1 mm to the side",
+                   derail::load_scenario(slow, {{"vehicle.bogie.frame_model", "simplified"},
+                                                {"vehicle.initial_lateral_offset", "0.1 mm"}}),
+                   {}});
 
   if (fs::exists(out) && !o.force)
     throw derail::OutputError(o.out + " exists (expected a new directory, or --force to replace its report)");
@@ -69,6 +84,14 @@ ValidateResult validate(const ValidateOptions& o) {
   in.derail = run(cases[0]);
   in.fine_step = run(cases[1]);
   in.no_clamps = run(cases[2]);
+  in.detailed = run(cases[3]);
+  in.detailed_fine_step = run(cases[4]);
+  const derail::RunComparison cmp = derail::compare_runs((out / "runs" / cases[5].name).string(),
+                                                         (out / "runs" / cases[6].name).string());
+  const derail::RunComparison noise = derail::compare_runs((out / "runs" / cases[5].name).string(),
+                                                           (out / "runs" / cases[7].name).string());
+  in.frame_models = derail::ModelComparison{run(cases[5]), run(cases[6]), cmp.max_dx, cmp.t_dx,
+                                            cmp.max_dy, cmp.t_dy, noise.max_dx, noise.max_dy};
   try {
     for (const std::string& png : plot_run((out / "runs" / cases[0].name).string(), (out / "plots").string()))
       in.plots.push_back("plots/" + png);

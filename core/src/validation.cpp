@@ -19,9 +19,9 @@ std::string fmt(const char* format, double v) {
 std::string ms(double seconds) { return fmt("%.0f ms", seconds * 1e3); }
 std::string mm(double metres) { return fmt("%.0f mm", metres * 1e3); }
 
-// "+23 % (x1.23)": a against b, as a relative difference and a factor.
+// "+23 %, ×1.23": a against b, as a relative difference and a factor.
 std::string relative(double a, double b) {
-  return fmt("%+.0f %%", (a / b - 1) * 100) + fmt(" (×%.2f)", a / b);
+  return fmt("%+.0f %%", (a / b - 1) * 100) + fmt(", ×%.2f", a / b);
 }
 
 const Deviation* deviation(const RunResult& r, const std::string& point) {
@@ -51,49 +51,57 @@ void describe_run(std::ostream& o, const ValidationRun& run) {
 
 void table5(std::ostream& o, const ValidationInputs& in) {
   o << "### Peak bolster acceleration (Table 5)\n\n"
-       "Accelerometer `" << in.accelerometer << "` through the study's Butterworth low-pass filters "
-       "(order 4 and zero phase are assumptions: the study states neither). Differences are "
-       "against the study's field test.\n\n"
-       "| direction | filter | study test [g] | study simulation [g] | derail [g] | vs test "
-       "| derail, dt/2 [g] | vs test |\n|---|---|---|---|---|---|---|---|\n";
-  int within = 0, within_fine = 0, rows = 0;
-  double worst = 0;
+       "Accelerometer `" << in.accelerometer << "` on the bolster (`bogie_1`: the whole frame in the "
+       "simplified model, the bolster alone in the detailed one) through the study's Butterworth "
+       "low-pass filters (order 4 and zero phase are assumptions: the study states neither). Each "
+       "derail cell gives the peak [g] and the relative difference to the study's field test.\n\n"
+       "| direction | filter | study test [g] | study simulation [g] | simplified | simplified, dt/2 "
+       "| detailed | detailed, dt/2 |\n|---|---|---|---|---|---|---|---|\n";
+  const ValidationRun* columns[] = {&in.derail, &in.fine_step, &in.detailed, &in.detailed_fine_step};
+  int within[4] = {0, 0, 0, 0};
+  double worst[4] = {0, 0, 0, 0};
+  int rows = 0;
   for (const Table5Row& row : kTable5) {
     for (int f = 0; f < 2; ++f) {
       const std::string filter = f == 0 ? "butterworth-40Hz" : "butterworth-180Hz";
       const double test = f == 0 ? row.test_40 : row.test_180;
       const double sim = f == 0 ? row.sim_40 : row.sim_180;
-      const auto a = peak_acceleration(*in.derail.result, in.accelerometer, filter, row.axis);
-      const auto b = peak_acceleration(*in.fine_step.result, in.accelerometer, filter, row.axis);
       o << "| " << row.direction << " | " << (f == 0 ? "40 Hz" : "180 Hz") << " | " << fmt("%.2f", test)
-        << " | " << fmt("%.2f", sim) << " | " << (a ? fmt("%.2f", *a) : "-") << " | "
-        << (a ? relative(*a, test) : "-") << " | " << (b ? fmt("%.2f", *b) : "-") << " | "
-        << (b ? relative(*b, test) : "-") << " |\n";
+        << " | " << fmt("%.2f", sim);
+      for (int c = 0; c < 4; ++c) {
+        const auto a = peak_acceleration(*columns[c]->result, in.accelerometer, filter, row.axis);
+        o << " | " << (a ? fmt("%.2f", *a) + " (" + relative(*a, test) + ")" : "-");
+        if (!a) continue;
+        const double factor = std::max(*a / test, test / *a);
+        if (factor <= 1.5) ++within[c];
+        worst[c] = std::max(worst[c], factor);
+      }
+      o << " |\n";
       ++rows;
-      if (a && *a / test <= 1.5 && *a / test >= 1 / 1.5) ++within;
-      if (b && *b / test <= 1.5 && *b / test >= 1 / 1.5) ++within_fine;
-      if (a) worst = std::max(worst, std::max(*a / test, test / *a));
     }
   }
-  o << "\nWithin a factor 1.5 of the field test: " << within << " of " << rows << " peaks at the "
-    << "scenario's time step, " << within_fine << " of " << rows << " at half of it; the largest "
-    << "factor at the scenario's step is " << fmt("%.1f", worst) << ".\n\n";
-  if (within < rows) {
-    o << "Why the peaks are higher than the test's, as far as we can tell:\n\n"
+  o << "\nWithin a factor 1.5 of the field test, of " << rows << " peaks:";
+  const char* names[] = {"simplified", "simplified at dt/2", "detailed", "detailed at dt/2"};
+  for (int c = 0; c < 4; ++c)
+    o << (c ? "," : "") << " " << names[c] << " " << within[c] << " (largest factor "
+      << fmt("%.1f", worst[c]) << ")";
+  o << ".\n\n";
+  if (within[0] < rows || within[2] < rows) {
+    o << "Why the peaks differ from the test's, as far as we can tell:\n\n"
+         "- **The simplified frame is one rigid body.** The study's bolster rests on the side "
+         "frames through the spring nests and friction wedges, which filter the wheelsets' impacts "
+         "before they reach the accelerometer; in the simplified model the accelerometer sits on "
+         "the frame that the 160 kN/mm primary springs tie to the wheelsets. The detailed model "
+         "puts the bolster on its nests (docs/model.md), and its peaks come closer to the test's.\n"
          "- **They are not converged in the time step.** A wheel striking a sleeper edge is a stiff "
          "contact (concrete, 500 kN/mm, an assumption) resolved by Bullet's implicit spring-damper; "
-         "the filtered peak moves by tens of per cent when the step is halved (the two columns). "
+         "the filtered peaks move by tens of per cent when the step is halved (the dt/2 columns). "
          "A converged peak needs a contact model whose impact force does not depend on the step, "
          "or steps far below 0.25 ms.\n"
-         "- **The simplified frame is one rigid body.** The study's bolster rests on the side "
-         "frames through the secondary spring nest and friction wedges, which filter the "
-         "wheelset's impacts before they reach the accelerometer; in the simplified model the "
-         "accelerometer sits on the frame that the 160 kN/mm primary springs tie to the wheelsets "
-         "(the detailed frame model has the bolster on its own springs).\n"
-         "- **Contact stiffness and damping of concrete and steel are assumptions** (the study "
-         "gives neither), and so is the derailment device's shape, which sets how hard the wheels "
-         "land.\n\n"
-         "No parameter was tuned to bring these peaks down: the study gives none of the values "
+         "- **Not given by the study, so assumed:** the contact stiffness and damping of concrete "
+         "and steel, the spring nests and wedge damping of the detailed model, and the derailment "
+         "device's shape, which sets how hard the wheels land.\n\n"
+         "No parameter was tuned to bring these peaks closer: the study gives none of the values "
          "that would set them, and a hidden factor would not survive another vehicle.\n\n";
   }
 }
@@ -165,7 +173,12 @@ void frame_models(std::ostream& o, const ModelComparison& c) {
     << "| largest longitudinal (X) difference | " << mm(kStudyMaxDx) << " at " << ms(kStudyMaxDxTime)
     << " | " << mm(c.max_dx) << " at " << ms(c.max_dx_time) << " |\n"
     << "| largest lateral (Y) difference | " << mm(kStudyMaxDy) << " at ≈ " << ms(kStudyMaxDyTime)
-    << " | " << mm(c.max_dy) << " at " << ms(c.max_dy_time) << " |\n\n";
+    << " | " << mm(c.max_dy) << " at " << ms(c.max_dy_time) << " |\n"
+    << "| the same between the simplified model and itself with every wheelset 0.1 mm to the "
+       "side at the start | - | " << mm(c.noise_dx) << " (X), " << mm(c.noise_dy) << " (Y) |\n\n"
+    << "The last row is the run's own sensitivity: after a derailment a 0.1 mm change of the "
+       "start moves the result by this much, so only differences well above it say something "
+       "about the frame models.\n\n";
   const double ws = c.simplified.result->wall_time, wd = c.detailed.result->wall_time;
   o << "Wall time: detailed " << fmt("%.2f s", wd) << ", simplified " << fmt("%.2f s", ws)
     << ", ratio " << fmt("%.2f", ws > 0 ? wd / ws : 0.0) << " (study: " << fmt("%.0f", kStudyDetailedMinutes)
@@ -195,6 +208,8 @@ std::string validation_report(const ValidationInputs& in) {
   describe_run(o, in.derail);
   describe_run(o, in.fine_step);
   describe_run(o, in.no_clamps);
+  describe_run(o, in.detailed);
+  describe_run(o, in.detailed_fine_step);
   o << "\n";
   table5(o, in);
   timing(o, in);

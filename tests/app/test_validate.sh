@@ -15,22 +15,30 @@ check "validate exits 0" test $status -eq 0
 [ $status -eq 0 ] || cat "$tmp/out.txt" "$tmp/err.txt"
 report="$tmp/v/validation.md"
 check "writes validation.md" test -s "$report"
-check "keeps its runs" test -f "$tmp/v/runs/bogie-27kmh-derail/summary.json" -a \
-  -f "$tmp/v/runs/bogie-27kmh-derail-half-step/summary.json" -a \
-  -f "$tmp/v/runs/bogie-27kmh-derail-no-clamps/summary.json"
+for run in bogie-27kmh-derail bogie-27kmh-derail-half-step bogie-27kmh-derail-no-clamps \
+  bogie-27kmh-derail-detailed bogie-27kmh-derail-detailed-half-step bogie-13kmh-derail \
+  bogie-13kmh-derail-detailed bogie-13kmh-derail-shifted; do
+  check "keeps its run $run" test -f "$tmp/v/runs/$run/summary.json"
+done
 check "and plots" test -s "$tmp/v/plots/acceleration_bolster.png"
 check "six Table 5 rows" test "$(grep -cE '^\| (longitudinal X|lateral Y|vertical Z) \| (40|180) Hz \|' "$report")" -eq 6
 
-# The derail column is the run's own filtered peak, as in its metrics.csv.
-for axis in x y z; do
-  for f in 40 180; do
-    want=$(awk -F, -v a=$axis -v f="butterworth-${f}Hz" '$1=="bolster" && $3==f && $4==a {printf "%.2f", $5}' \
-      "$tmp/v/runs/bogie-27kmh-derail/metrics.csv")
-    case $axis in x) dir="longitudinal X";; y) dir="lateral Y";; z) dir="vertical Z";; esac
-    got=$(grep -E "^\| $dir \| $f Hz \|" "$report" | awk -F'|' '{gsub(/ /, "", $6); print $6}')
-    check "Table 5 $dir $f Hz is the run's peak ($want g)" test -n "$want" -a "$got" = "$want"
+# Each derail column is its run's own filtered peak, as in its metrics.csv:
+# column 6 the simplified frame, 8 the detailed one.
+for run in "6 bogie-27kmh-derail" "8 bogie-27kmh-derail-detailed"; do
+  set -- $run
+  for axis in x y z; do
+    for f in 40 180; do
+      want=$(awk -F, -v a=$axis -v f="butterworth-${f}Hz" '$1=="bolster" && $3==f && $4==a {printf "%.2f", $5}' \
+        "$tmp/v/runs/$2/metrics.csv")
+      case $axis in x) dir="longitudinal X";; y) dir="lateral Y";; z) dir="vertical Z";; esac
+      got=$(grep -E "^\| $dir \| $f Hz \|" "$report" | awk -F'|' -v c=$1 '{split($c, p, " [(]"); gsub(/ /, "", p[1]); print p[1]}')
+      check "Table 5 $dir $f Hz of $2 is the run's peak ($want g)" test -n "$want" -a "$got" = "$want"
+    done
   done
 done
+check "the 13 km/h comparison rows" test "$(grep -cE '^\| largest (longitudinal|lateral) \([XY]\) difference \| [0-9]+ mm at' "$report")" -eq 2
+check "and its wall-time ratio" grep -qE "^Wall time: detailed [0-9.]+ s, simplified [0-9.]+ s, ratio [0-9.]+" "$report"
 derail_time=$(awk -F, '$2=="derailment" {printf "%.0f ms", $1 * 1000; exit}' "$tmp/v/runs/bogie-27kmh-derail/events.csv")
 check "the derailment row is the run's event ($derail_time)" grep -q "^| first wheel off its rail | ≈ 420 ms | $derail_time" "$report"
 check "the clamp rows" test "$(grep -cE '^\| (wheelset_1|wheelset_2|body.front|body.centre) \| [0-9]+ mm \| [0-9]+ mm \|' "$report")" -eq 4

@@ -52,12 +52,17 @@ struct ModelComparison {
   ValidationRun simplified, detailed;
   double max_dx = 0, max_dx_time = 0;  // [m], [s] of the bogie's position along the track
   double max_dy = 0, max_dy_time = 0;  // [m], [s] across it
+  // The same between the simplified run and itself started with every
+  // wheelset 0.1 mm to the side: how much of a difference chaos alone makes.
+  double noise_dx = 0, noise_dy = 0;  // [m]
 };
 
 struct ValidationInputs {
   ValidationRun derail;            // bogie-27kmh-derail as shipped
   ValidationRun fine_step;         // the same at half the time step
   ValidationRun no_clamps;         // the same without fasteners
+  ValidationRun detailed;          // the same with the detailed frame model
+  ValidationRun detailed_fine_step;  // and at half the time step
   std::optional<ModelComparison> frame_models;  // 13 km/h, both frame models
   std::string accelerometer = "bolster";        // the bolster accelerometer's name
   std::vector<std::string> plots;  // PNGs of the derail run, relative to the report
