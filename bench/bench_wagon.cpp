@@ -4,7 +4,10 @@
 // real-time factor, steps per second and the time per pipeline stage, and
 // the ratio of the two in the same run (this machine is shared: compare
 // ratios, not absolute figures across runs). Single-threaded: one core.
-//   usage: derail_bench [SCENARIO...] [--repeat N]
+// --track-scale instead runs the straight wagon for 2 s on tracks of 100 m
+// to 2 km and prints build time and real-time factor per length (the track
+// window keeps the per-step cost independent of the track's length).
+//   usage: derail_bench [SCENARIO...] [--repeat N] [--track-scale]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -49,14 +52,49 @@ double bench(const std::string& path, int repeat) {
   return rtfs[rtfs.size() / 2];
 }
 
+// Build time and stepping real-time factor of the straight wagon (2 s) on
+// tracks of several lengths, the median of `repeat` runs each.
+void track_scale(int repeat) {
+  const std::string path = DERAIL_SOURCE_DIR "/scenarios/wagon-52kmh-straight.yaml";
+  derail::ScenarioLimits limits;
+  double base = 0;
+  std::printf("track length, build [s], real-time factor, vs 100 m\n");
+  for (const char* length : {"100 m", "500 m", "1 km", "2 km"}) {
+    const derail::Scenario sc = derail::load_scenario(
+        path, {{"simulation.duration", "2 s"}, {"track.length", length}}, limits);
+    std::vector<double> builds, rtfs;
+    for (int r = 0; r < repeat; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      derail::World world(sc);
+      const auto t1 = std::chrono::steady_clock::now();
+      const long steps = std::lround(sc.simulation.duration / sc.simulation.time_step);
+      for (long i = 0; i < steps; ++i) world.step();
+      const auto t2 = std::chrono::steady_clock::now();
+      builds.push_back(std::chrono::duration<double>(t1 - t0).count());
+      rtfs.push_back(world.time() / std::chrono::duration<double>(t2 - t1).count());
+    }
+    std::sort(builds.begin(), builds.end());
+    std::sort(rtfs.begin(), rtfs.end());
+    const double rtf = rtfs[rtfs.size() / 2];
+    if (base == 0) base = rtf;
+    std::printf("%s, %.3f, %.1f, %.2f\n", length, builds[builds.size() / 2], rtf, rtf / base);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> paths;
   int repeat = 3;
+  bool scale = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--track-scale")) scale = true;
     else paths.push_back(argv[i]);
+  }
+  if (scale) {
+    track_scale(repeat);
+    return 0;
   }
   if (paths.empty())
     paths = {DERAIL_SOURCE_DIR "/scenarios/wagon-52kmh-straight.yaml",

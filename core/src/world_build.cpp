@@ -105,12 +105,9 @@ void World::Impl::describe_body(int body, const std::string& category, const std
 int World::Impl::add_track_box(const std::string& name, const std::string& category,
                                const Vec3& half, const Vec3& centre, int grp, ObjectKind kind,
                                int index, const Eigen::Quaterniond& rotation) {
-  // Boxes of one size share a shape.
-  btCollisionShape* shape = nullptr;
-  for (auto& s : shapes) {
-    auto* box = dynamic_cast<btBoxShape*>(s.get());
-    if (box && to_eigen(box->getHalfExtentsWithMargin()) == half) shape = box;
-  }
+  // Boxes of one size share a shape (looked up by the size asked for: the
+  // shape's own half extents come back through its margin, rounded).
+  btCollisionShape*& shape = box_shapes[{half.x(), half.y(), half.z()}];
   if (!shape) shape = keep(std::make_unique<btBoxShape>(to_bt(half)));
   auto obj = std::make_unique<btCollisionObject>();
   obj->setCollisionShape(shape);

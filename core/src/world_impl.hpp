@@ -3,6 +3,8 @@
 // detailed frame model). The only core files that include Bullet are these.
 #pragma once
 
+#include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -147,6 +149,7 @@ struct World::Impl {
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
   std::unique_ptr<btDiscreteDynamicsWorld> dynamics;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::map<std::array<double, 3>, btCollisionShape*> box_shapes;  // track boxes by half extents
   std::vector<std::unique_ptr<btCollisionObject>> track_objects;
   std::vector<TrackSlot> track_slots;     // one per track object
   std::vector<int> track_by_x0;           // track object indices by x0 (then index)
