@@ -1,6 +1,5 @@
 // derail: the command line. Each subcommand is a thin layer over core/:
 // load (validate) the scenario first, then act, so bad input writes nothing.
-#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +18,8 @@
 
 #include "plot.hpp"
 #include "validate.hpp"
+#include "signals.hpp"
+#include "sweep_cmd.hpp"
 #include "derail/expect.hpp"
 #include "derail/pose_log.hpp"
 #include "derail/render.hpp"
@@ -61,6 +62,15 @@ commands:
         the study's figures, the runs in DIR/runs/ and plots in DIR/plots/.
         --scenarios: where bogie-27kmh-derail.yaml is (default: this
         source tree's scenarios/).
+  sweep SWEEP --out DIR [--jobs N] [--shard I/N] [--force] [--no-plot] [--stop-after K] [--quiet]
+        run every case of a parameter sweep (docs/sweeps.md), each in its own
+        world, on N threads: DIR/cases/NNNN/ (a run each, no frames),
+        cases.csv, envelope.csv, timing.csv, sweep.json and plots/. Re-running
+        into the same DIR resumes (complete cases are skipped); --shard I/N
+        (1-based) runs the cases with index % N == I - 1; --stop-after K
+        starts at most K runs.
+  sweep-merge OUT SHARD_DIR... [--no-plot] [--quiet]
+        combine the shards of one sweep into OUT, as the unsharded sweep.
   help  this text
   version
 
@@ -172,27 +182,8 @@ Args parse_args(int argc, char** argv) {
   return a;
 }
 
-// The signal that asked the run to stop (0: none), set by the handler.
-std::atomic<int> g_stop{0};
-static_assert(std::atomic<int>::is_always_lock_free, "used from a signal handler");
-
-extern "C" void on_stop_signal(int sig) { g_stop.store(sig, std::memory_order_relaxed); }
-
-// SIGINT and SIGTERM stop the run at the next step. The handler is reset on
-// delivery, so a second Ctrl-C kills the process at once (its files then
-// keep their .partial names). A signal the parent ignores (a background job
-// of a non-interactive shell) stays ignored.
-void install_stop_handlers() {
-  for (const int sig : {SIGINT, SIGTERM}) {
-    struct sigaction old {};
-    if (sigaction(sig, nullptr, &old) != 0 || old.sa_handler == SIG_IGN) continue;
-    struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND;
-    sigaction(sig, &sa, nullptr);
-  }
-}
+using derail_app::g_stop;
+using derail_app::install_stop_handlers;
 
 // Bad input found by the app itself (a camera name, a run directory): exit 2.
 class InputError : public std::runtime_error {
@@ -429,6 +420,9 @@ int cmd_resolve(const Args& a) {
 
 int main(int argc, char** argv) {
   try {
+    // sweep and sweep-merge have options of their own (app/sweep_cmd.cpp).
+    if (argc >= 2 && (std::strcmp(argv[1], "sweep") == 0 || std::strcmp(argv[1], "sweep-merge") == 0))
+      return derail_app::sweep_main(argc, argv, usage());
     const Args a = parse_args(argc, argv);
     if (a.command == "run") return cmd_run(a);
     if (a.command == "resolve") return cmd_resolve(a);

@@ -3,12 +3,14 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "derail/filter.hpp"
 #include "derail/instruments.hpp"
@@ -76,6 +78,12 @@ struct Series {
   std::vector<double> own;  // when derived
 };
 
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  if (!f.flush()) throw PlotError("cannot write " + path.string());
+}
+
 void write_data(const fs::path& path, const std::vector<double>& time, const std::vector<Series>& series) {
   std::string out = "time";
   for (const Series& s : series) out += "," + s.title;
@@ -88,9 +96,7 @@ void write_data(const fs::path& path, const std::vector<double>& time, const std
     }
     out += '\n';
   }
-  std::ofstream f(path, std::ios::binary);
-  f << out;
-  if (!f.flush()) throw PlotError("cannot write " + path.string());
+  write_text(path, out);
 }
 
 std::string quote(const std::string& s) {
@@ -234,13 +240,74 @@ std::vector<std::string> plot_run(const std::string& run_dir, const std::string&
     if (!s.empty())
       plot("dcp_force", sc.name + ": lateral force on the DCP walls", time, s, {{"force [kN]", range(2, int(s.size()))}});
   }
-  const fs::path script = out / "plots.gp";
+  write_text(out / "plots.gp", gp);
+  run_gnuplot(out / "plots.gp");
+  return pngs;
+}
+
+std::vector<std::string> plot_sweep(const std::string& sweep_dir, const std::vector<std::string>& parameters,
+                                    const std::vector<derail::SweepRow>& rows) {
+  const fs::path out = fs::path(sweep_dir) / "plots";
+  // The plotted parameters must be numbers (a swept name has no axis).
+  const std::size_t axes = std::min<std::size_t>(parameters.size(), 2);
+  for (const derail::SweepRow& r : rows)
+    for (std::size_t i = 0; i < axes; ++i) {
+      double v = 0;
+      const std::string& t = r.values[i];
+      if (std::from_chars(t.data(), t.data() + t.size(), v).ec != std::errc()) return {};
+    }
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw PlotError(out.string() + ": cannot create directory: " + ec.message());
+  // The data: parameters, max lateral deviation [m], DCP peak [kN] (NaN
+  // without walls), contained 1/0; a '#' header so gnuplot reads numbers only.
+  const fs::path data = out / "sweep.csv";
   {
-    std::ofstream f(script, std::ios::binary);
-    f << gp;
-    if (!f.flush()) throw PlotError("cannot write " + script.string());
+    std::string text = "#";
+    for (std::size_t i = 0; i < axes; ++i) text += parameters[i] + ",";
+    text += "max_lateral_deviation,dcp_peak_force_kN,contained\n";
+    for (const derail::SweepRow& r : rows) {
+      for (std::size_t i = 0; i < axes; ++i) text += r.values[i] + ",";
+      derail::append_number(text, r.max_lateral_deviation);
+      text += ",";
+      if (r.has_dcp) derail::append_number(text, r.dcp_peak_force / 1e3);
+      else text += "NaN";
+      text += r.contained ? ",1\n" : ",0\n";
+    }
+    write_text(data, text);
   }
-  run_gnuplot(script);
+  std::string gp = "set datafile separator ','\nset grid\nset key outside bottom center horizontal\nset bmargin 6\n"
+                   "set offsets graph 0.08, graph 0.08, graph 0.08, graph 0.08\n";
+  std::vector<std::string> pngs;
+  const bool any_dcp = std::any_of(rows.begin(), rows.end(), [](const auto& r) { return r.has_dcp; });
+  const std::string d = quote(data.string());
+  for (const auto& [name, col, label] :
+       {std::tuple{std::string("max_lateral_deviation"), int(axes) + 1, std::string("max lateral deviation [m]")},
+        std::tuple{std::string("dcp_peak_force"), int(axes) + 2, std::string("DCP peak force [kN]")}}) {
+    if (col == int(axes) + 2 && !any_dcp) continue;
+    const std::string c = std::to_string(col), flag = "$" + std::to_string(axes + 3);
+    gp += "set terminal pngcairo size 1000,750 noenhanced\n";
+    gp += "set output " + quote((out / (name + ".png")).string()) + "\n";
+    gp += "set xlabel " + quote(parameters[0] + " [SI]") + "\n";
+    if (axes == 2) {
+      // A map: one filled square per case, its colour the value; an X on each case not contained.
+      gp += "set ylabel " + quote(parameters[1] + " [SI]") + "\nset cblabel " + quote(label) + "\n";
+      gp += "set palette rgbformulae 33,13,10\nset title " + quote(label + " over the sweep; X: not contained") + "\n";
+      gp += "plot " + d + " using 1:2:" + c + " with points pointtype 5 pointsize 5 palette notitle, \\\n  " + d +
+            " using 1:(" + flag + " == 0 ? $2 : NaN) with points pointtype 2 pointsize 3 linewidth 3 lc rgb 'black'"
+            " title 'not contained'\n";
+      gp += "unset cblabel\n";
+    } else {
+      gp += "set ylabel " + quote(label) + "\nset title " + quote(label + " over the sweep") + "\n";
+      gp += "plot " + d + " using 1:" + c + " with linespoints pointtype 7 title " + quote(label) + ", \\\n  " + d +
+            " using 1:(" + flag + " == 0 ? $" + c + " : NaN) with points pointtype 2 pointsize 3 linewidth 3"
+            " lc rgb 'red' title 'not contained'\n";
+    }
+    gp += "set output\n";
+    pngs.push_back(name + ".png");
+  }
+  write_text(out / "sweep.gp", gp);
+  run_gnuplot(out / "sweep.gp");
   return pngs;
 }
 

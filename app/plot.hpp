@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "derail/sweep.hpp"
+
 namespace derail_app {
 
 // gnuplot could not be started or failed (exit 1).
@@ -19,5 +21,13 @@ class PlotError : public std::runtime_error {
 // for a directory that is not a run's (bad input), PlotError when gnuplot
 // is missing or fails.
 std::vector<std::string> plot_run(const std::string& run_dir, const std::string& out_dir);
+
+// A sweep's plots into SWEEP_DIR/plots/ (docs/sweeps.md): over the first two
+// parameters, maps of the max lateral deviation and of the DCP peak force
+// with the cases not contained marked; over one parameter, line plots.
+// Each <plot>.png beside its data, sweep.csv, and the script sweep.gp.
+// Returns the PNG names; none when a plotted parameter is not numeric.
+std::vector<std::string> plot_sweep(const std::string& sweep_dir, const std::vector<std::string>& parameters,
+                                    const std::vector<derail::SweepRow>& rows);
 
 }  // namespace derail_app

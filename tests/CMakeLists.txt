@@ -56,3 +56,9 @@ gtest_discover_tests(derail_render_tests DISCOVERY_TIMEOUT 60
 add_test(NAME render.cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render/test_render_cli.sh
   $<TARGET_FILE:derail> ${PROJECT_SOURCE_DIR})
 set_tests_properties(render.cli PROPERTIES TIMEOUT 600 ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+
+# `derail sweep` and `sweep-merge` (docs/sweeps.md): --jobs 1 = --jobs 2,
+# shards + merge = unsharded, resume after a stop or SIGTERM, bad input.
+add_test(NAME app.sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/test_sweep.sh
+  $<TARGET_FILE:derail> ${PROJECT_SOURCE_DIR})
+set_tests_properties(app.sweep PROPERTIES TIMEOUT 600)

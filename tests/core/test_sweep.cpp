@@ -1,0 +1,187 @@
+// core/sweep: the sweep file (parsing, expansion, errors), the random
+// numbers, the plan, and case validation against the base scenario.
+#include <gtest/gtest.h>
+
+#include "derail/sweep.hpp"
+#include "test_support.hpp"
+
+namespace derail {
+namespace {
+
+const std::string kScenarios = std::string(DERAIL_SOURCE_DIR) + "/scenarios";
+
+SweepDefinition sweep(const std::string& body) {
+  return load_sweep_text("base: bogie-27kmh-straight.yaml\n" + body, "s.yaml", kScenarios);
+}
+
+// The whole what() of the error that loading the sweep raises.
+std::string sweep_error(const std::string& text) {
+  try {
+    load_sweep_text(text, "s.yaml", kScenarios);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// A case's overrides as "key=value" texts.
+std::vector<std::string> texts(const SweepCase& c) {
+  std::vector<std::string> out;
+  for (const Override& o : c.overrides) out.push_back(o.key_path + "=" + o.value);
+  return out;
+}
+
+std::string prepare_error(const std::string& text) {
+  try {
+    prepare_sweep(load_sweep_text(text, "s.yaml", kScenarios));
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Sweep, SplitMix64IsTheReferenceSequence) {
+  // splitmix64 from seed 0 (Vigna's reference implementation).
+  SplitMix64 r(0);
+  EXPECT_EQ(r.next(), 0xe220a8397b1dcdafULL);
+  EXPECT_EQ(r.next(), 0x6e789e6aa1b965f4ULL);
+  EXPECT_EQ(r.next(), 0x06c45d188009454fULL);
+  SplitMix64 u(42);
+  for (int i = 0; i < 1000; ++i) {
+    const double x = u.uniform();
+    ASSERT_GE(x, 0.0);
+    ASSERT_LT(x, 1.0);
+  }
+}
+
+TEST(Sweep, FnvHashIsTheReference) {
+  EXPECT_EQ(fnv1a_hex(""), "cbf29ce484222325");
+  EXPECT_EQ(fnv1a_hex("a"), "af63dc4c8601ec8c");
+}
+
+TEST(Sweep, GridIsTheCartesianProductFirstParameterSlowest) {
+  const SweepDefinition d = sweep(
+      "set: {simulation.duration: 0.1 s}\n"
+      "parameters:\n"
+      "  vehicle.speed: {values: [20 km/h, 27 km/h], weights: [0.25, 0.75]}\n"
+      "  track.friction: {from: 0.25, to: 0.45, step: 0.1}\n");
+  ASSERT_EQ(d.cases.size(), 6u);
+  ASSERT_EQ(d.parameters[1].values, (std::vector<std::string>{"0.25", "0.35", "0.45"}));
+  const SweepCase& c = d.cases[4];  // speed[1], friction[1]
+  ASSERT_EQ(c.overrides.size(), 3u);
+  EXPECT_EQ(c.overrides[0].key_path, "simulation.duration");
+  EXPECT_EQ(c.overrides[1].key_path, "vehicle.speed");
+  EXPECT_EQ(c.overrides[1].value, "27 km/h");
+  EXPECT_EQ(c.overrides[2].value, "0.35");
+  EXPECT_EQ(c.weight, 0.75);
+  EXPECT_EQ(d.cases[0].weight, 0.25);
+  EXPECT_EQ(d.cases[2].overrides[2].value, "0.45");
+}
+
+TEST(Sweep, RangeValuesAreInSi) {
+  const SweepDefinition d = sweep("parameters:\n  vehicle.speed: {from: 36 km/h, to: 54 km/h, step: 9 km/h}\n");
+  EXPECT_EQ(d.parameters[0].values, (std::vector<std::string>{"10 m/s", "12.5 m/s", "15 m/s"}));
+}
+
+TEST(Sweep, PerCaseWeightsMultiply) {
+  const SweepDefinition d = sweep("parameters:\n  vehicle.speed: [20 km/h, 27 km/h]\nweights: [2, 3]\n");
+  EXPECT_EQ(d.cases[0].weight, 2);
+  EXPECT_EQ(d.cases[1].weight, 3);
+}
+
+TEST(Sweep, MonteCarloSamplesAreSeededAndDeterministic) {
+  const std::string text =
+      "parameters:\n  track.friction: {uniform: [0.25, 0.35]}\n  vehicle.speed: {normal: [27 km/h, 1 km/h]}\n"
+      "samples: 50\nseed: 7\n";
+  const SweepDefinition a = sweep(text), b = sweep(text);
+  ASSERT_EQ(a.cases.size(), 50u);
+  double lo = 1, hi = 0;
+  for (std::size_t k = 0; k < a.cases.size(); ++k) {
+    EXPECT_EQ(texts(a.cases[k]), texts(b.cases[k])) << k;
+    const double f = std::stod(a.cases[k].overrides[0].value);
+    lo = std::min(lo, f), hi = std::max(hi, f);
+    EXPECT_TRUE(a.cases[k].overrides[1].value.ends_with(" m/s"));
+  }
+  EXPECT_GE(lo, 0.25);
+  EXPECT_LT(hi, 0.35);
+  EXPECT_GT(hi - lo, 0.05);  // spread over the interval, not one value
+  const SweepDefinition c = sweep("parameters:\n  track.friction: {uniform: [0.25, 0.35]}\n"
+                                  "  vehicle.speed: {normal: [27 km/h, 1 km/h]}\nsamples: 50\nseed: 8\n");
+  EXPECT_NE(texts(a.cases[0]), texts(c.cases[0]));
+}
+
+TEST(Sweep, GridTimesSamplesSharesTheSamples) {
+  const SweepDefinition d =
+      sweep("parameters:\n  vehicle.speed: [20 km/h, 27 km/h]\n  track.friction: {uniform: [0.2, 0.4]}\nsamples: 3\n");
+  ASSERT_EQ(d.cases.size(), 6u);
+  for (std::size_t s = 0; s < 3; ++s) {
+    EXPECT_EQ(d.cases[s].overrides[0].value, "20 km/h");
+    EXPECT_EQ(d.cases[3 + s].overrides[1].value, d.cases[s].overrides[1].value);
+  }
+}
+
+TEST(Sweep, ErrorsNameTheLineColumnAndKey) {
+  EXPECT_EQ(sweep_error("base: bogie-27kmh-straight.yaml\nparameters:\n  vehicle.speed: [1 m/s]\nsampels: 3\n"),
+            "s.yaml:4:1: sampels: unknown key (expected one of: name, base, set, parameters, samples, seed, "
+            "weights, envelopes)");
+  EXPECT_EQ(sweep_error("base: bogie-27kmh-straight.yaml\nparameters:\n  vehicle.speed: {from: 1 m/s, to: 2 m, step: 1 m/s}\n"),
+            "s.yaml:3:36: parameters.vehicle.speed.to: is a length (expected a velocity, as from)");
+  EXPECT_EQ(sweep_error("base: bogie-27kmh-straight.yaml\nparameters:\n  vehicle..speed: [1 m/s]\n"),
+            "s.yaml:3:3: parameters.vehicle..speed: empty key name (expected key names joined by '.', with [i] "
+            "for sequence items)");
+  EXPECT_EQ(sweep_error("base: bogie-27kmh-straight.yaml\nparameters:\n  vehicle.speed: [1 m/s, 2 m/s]\nweights: [1]\n"),
+            "s.yaml:4:10: weights: is not a list of 2 weights (expected one per case)");
+  EXPECT_EQ(sweep_error("base: bogie-27kmh-straight.yaml\nparameters:\n  vehicle.speed: [1 m/s]\nsamples: 4\n"),
+            "s.yaml:4:10: samples: is given but no parameter is random (expected uniform: or normal: parameters)");
+  EXPECT_EQ(sweep_error("base: nowhere.yaml\nparameters:\n  vehicle.speed: [1 m/s]\n"),
+            "s.yaml:1:7: base: '" + kScenarios + "/nowhere.yaml' is not a file (expected a scenario, relative to "
+            "the sweep file)");
+  EXPECT_EQ(sweep_error("base: bogie-27kmh-straight.yaml\nparameters:\n  vehicle.speed: [1 m/s]\n  vehicle.speed: [2 m/s]\n"),
+            "s.yaml:4:3: parameters.vehicle.speed: duplicate key");
+  EXPECT_EQ(sweep_error("base: bogie-27kmh-straight.yaml\nparameters:\n  track.friction: {uniform: [0.3, 0.2]}\nsamples: 2\n"),
+            "s.yaml:3:29: parameters.track.friction.uniform: is empty (expected [lo, hi] with lo < hi)");
+}
+
+TEST(Sweep, CaseErrorsPointAtTheValueInTheSweepFile) {
+  // The loader's message about the value, at the value's place in the sweep file.
+  EXPECT_EQ(prepare_error("base: bogie-27kmh-straight.yaml\nparameters:\n  vehicle.speed: [20 km/h, 27 kg]\n"),
+            "s.yaml:3:28: parameters.vehicle.speed[1]: unit 'kg' is a mass (expected a velocity [m/s]) (sweep case 1)");
+  // A key the scenario does not have: at the parameter's key.
+  EXPECT_EQ(prepare_error("base: bogie-27kmh-straight.yaml\nparameters:\n  vehicle.sped: [20 km/h]\n"),
+            "s.yaml:3:3: parameters.vehicle.sped: unknown key (expected one of: name, speed, start_position, body, "
+            "bogie, wheelset, initial_lateral_offset, initial_lateral_velocity) (sweep case 0)");
+}
+
+TEST(Sweep, PlanRoundTripsAndHoldsTheSiValues) {
+  const PreparedSweep p = prepare_sweep(
+      sweep("set: {simulation.duration: 0.1 s}\nparameters:\n  vehicle.speed: [36 km/h, 27 km/h]\n"));
+  ASSERT_EQ(p.plan.cases.size(), 2u);
+  EXPECT_EQ(p.plan.cases[0].values, (std::vector<std::string>{"10"}));
+  EXPECT_EQ(p.plan.cases[1].values, (std::vector<std::string>{"7.5"}));
+  EXPECT_NE(p.plan.cases[0].scenario_hash, p.plan.cases[1].scenario_hash);
+  EXPECT_EQ(p.plan.cases[0].scenario_hash, fnv1a_hex(resolved_scenario_yaml(p.scenarios[0])));
+  // Default envelopes: every wheelset's y.
+  EXPECT_EQ(p.plan.envelopes, (std::vector<std::string>{"wheelset_1.y", "wheelset_2.y"}));
+  const std::string text = plan_yaml(p.plan);
+  EXPECT_EQ(plan_yaml(parse_plan(text, "plan")), text);
+  EXPECT_THROW(parse_plan("format: 2\n", "plan"), std::invalid_argument);
+}
+
+TEST(Sweep, EnvelopeColumnsMustExist) {
+  EXPECT_EQ(prepare_error("base: bogie-27kmh-straight.yaml\nparameters:\n  vehicle.speed: [20 km/h]\n"
+                          "envelopes: [wheelset_9.y]\n"),
+            "s.yaml:4:12: envelopes[0]: 'wheelset_9.y' is not a column of the base scenario's timeseries.csv "
+            "(expected e.g. bogie_1.x, docs/outputs.md)");
+}
+
+TEST(Sweep, CaseDirectoriesAndShards) {
+  EXPECT_EQ(case_dir_name(7, 9), "cases/0007");
+  EXPECT_EQ(case_dir_name(12345, 20000), "cases/12345");
+  const Shard s{2, 3};
+  EXPECT_FALSE(s.has(0));
+  EXPECT_TRUE(s.has(1));
+  EXPECT_TRUE(s.has(4));
+}
+
+}  // namespace
+}  // namespace derail
