@@ -1,4 +1,5 @@
-// Every file in scenarios/ loads and runs briefly (issue 2, "what must hold" 7).
+// Every file in scenarios/ loads and runs briefly (issue 2, "what must hold" 7);
+// the sweep files of scenarios/sweeps/ are tests/core/test_sweep.cpp's.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,7 +13,8 @@ namespace {
 std::vector<std::string> shipped_scenarios() {
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::recursive_directory_iterator(std::string(DERAIL_SOURCE_DIR) + "/scenarios"))
-    if (e.path().extension() == ".yaml") files.push_back(e.path().string());
+    if (e.path().extension() == ".yaml" && e.path().parent_path().filename() != "sweeps")
+      files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
   return files;
 }

@@ -174,6 +174,17 @@ TEST(Sweep, EnvelopeColumnsMustExist) {
             "(expected e.g. bogie_1.x, docs/outputs.md)");
 }
 
+// The shipped sweeps: every case validates, the grid is as documented.
+TEST(Sweep, ShippedSweepsPrepare) {
+  const PreparedSweep p = prepare_sweep(load_sweep(kScenarios + "/sweeps/speed-x-dcp1-offset.yaml"));
+  ASSERT_EQ(p.plan.cases.size(), 25u);
+  EXPECT_EQ(p.plan.parameters, (std::vector<std::string>{"vehicle.speed", "containment[0].offset"}));
+  EXPECT_EQ(p.plan.cases[24].values, (std::vector<std::string>{"16.666666666666668", "0.1"}));
+  EXPECT_EQ(p.plan.cases[12].weight, 0.4);
+  EXPECT_EQ(p.plan.envelopes, (std::vector<std::string>{"wheelset_1.y", "wheelset_2.y", "dcp_1.force"}));
+  EXPECT_EQ(prepare_sweep(load_sweep(std::string(DERAIL_TEST_DATA) + "/sweeps/tiny.yaml")).plan.cases.size(), 4u);
+}
+
 TEST(Sweep, CaseDirectoriesAndShards) {
   EXPECT_EQ(case_dir_name(7, 9), "cases/0007");
   EXPECT_EQ(case_dir_name(12345, 20000), "cases/12345");
