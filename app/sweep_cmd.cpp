@@ -62,6 +62,9 @@ SweepArgs parse(int argc, char** argv) {
       const std::string v = next();
       const auto slash = v.find('/');
       if (slash == std::string::npos) throw SweepUsage("--shard needs I/N (1-based, e.g. 1/4), got '" + v + "'");
+      if (v.substr(0, slash) == "0")
+        throw SweepUsage("--shard " + v + ": I is 1-based (expected 1 <= I <= N; a 0-based Slurm array "
+                         "task I runs as --shard $((I+1))/N)");
       a.shard.index = int(positive("--shard", v.substr(0, slash)));
       a.shard.count = int(positive("--shard", v.substr(slash + 1)));
       if (a.shard.index > a.shard.count)
@@ -149,7 +152,7 @@ int cmd_sweep(const SweepArgs& a) {
   install_stop_handlers();
   const derail::SweepRunResult r = derail::run_sweep(sw, o);
   bar.clear();
-  if (g_stop.load() != 0) {
+  if (!r.complete() && g_stop.load() != 0) {
     std::cerr << "derail: sweep interrupted: " << r.remaining
               << " case(s) not complete; run the same command again to resume\n";
     return kSignalBase + g_stop.load();

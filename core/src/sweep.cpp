@@ -585,11 +585,6 @@ std::string case_status(const fs::path& dir) {
   }
 }
 
-bool complete_for(const fs::path& dir, const std::string& hash) {
-  const std::string s = case_status(dir);
-  return (s == "completed" || s == "unstable") && fnv1a_hex(read_text(dir / "scenario.resolved.yaml")) == hash;
-}
-
 // The sweep's own files in DIR (besides cases/ and plots/).
 const std::vector<std::string>& sweep_files() {
   static const std::vector<std::string> f = {"sweep.plan.yaml", "cases.csv", "envelope.csv", "timing.csv",
@@ -599,9 +594,11 @@ const std::vector<std::string>& sweep_files() {
 
 }  // namespace
 
-bool case_is_complete(const std::string& case_dir) {
-  const std::string s = case_status(case_dir);
-  return s == "completed" || s == "unstable";
+bool case_is_complete(const std::string& case_dir, const std::string& scenario_hash) {
+  const fs::path dir(case_dir);
+  const std::string s = case_status(dir);
+  return (s == "completed" || s == "unstable") &&
+         fnv1a_hex(read_text(dir / "scenario.resolved.yaml")) == scenario_hash;
 }
 
 // ---------------------------------------------------------------------------
@@ -643,7 +640,7 @@ SweepRunResult run_sweep(const PreparedSweep& sw, const SweepRunOptions& o) {
     if (o.shard.has(k)) ++ev.total;
   for (std::size_t k = 0; k < n; ++k) {
     if (!o.shard.has(k)) continue;
-    if (complete_for(dir / case_dir_name(k, n), sw.plan.cases[k].scenario_hash)) {
+    if (case_is_complete((dir / case_dir_name(k, n)).string(), sw.plan.cases[k].scenario_hash)) {
       ++res.skipped;
       ev.index = k, ev.skipped = true, ev.status = case_status(dir / case_dir_name(k, n)), ++ev.done;
       if (o.on_case) o.on_case(ev);
@@ -686,7 +683,7 @@ SweepRunResult run_sweep(const PreparedSweep& sw, const SweepRunOptions& o) {
   if (failed) throw std::runtime_error(error);
 
   for (std::size_t k = 0; k < n; ++k)
-    if (o.shard.has(k) && !complete_for(dir / case_dir_name(k, n), sw.plan.cases[k].scenario_hash)) ++res.remaining;
+    if (o.shard.has(k) && !case_is_complete((dir / case_dir_name(k, n)).string(), sw.plan.cases[k].scenario_hash)) ++res.remaining;
   if (res.complete()) res.rows = write_sweep_outputs(sw.plan, o.out_dir, o.shard, &res.files);
   return res;
 }
@@ -939,7 +936,7 @@ std::vector<SweepRow> merge_sweep(const std::string& out_dir, const std::vector<
   std::string missing;
   for (std::size_t k = 0; k < n; ++k) {
     for (const std::string& s : shard_dirs)
-      if (complete_for(fs::path(s) / case_dir_name(k, n), plan.cases[k].scenario_hash)) {
+      if (case_is_complete((fs::path(s) / case_dir_name(k, n)).string(), plan.cases[k].scenario_hash)) {
         from[k] = fs::path(s) / case_dir_name(k, n);
         break;
       }

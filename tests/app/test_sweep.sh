@@ -110,6 +110,9 @@ bad range "$src/tests/data/sweeps/bad-range.yaml" \
 "$derail" sweep "$tiny" --out "$tmp/bad-shard" --shard 3/2 > /dev/null 2> "$tmp/bad-shard.err"
 check "--shard 3/2: exit 2" test $? -eq 2
 check "--shard 3/2: nothing written" test ! -e "$tmp/bad-shard"
+"$derail" sweep "$tiny" --out "$tmp/bad-shard" --shard 0/2 > /dev/null 2> "$tmp/bad-shard0.err"
+check "--shard 0/2: exit 2, I is 1-based" bash -c "test $? -eq 2 && grep -q 'I is 1-based' '$tmp/bad-shard0.err'"
+check "--shard 0/2: nothing written" test ! -e "$tmp/bad-shard"
 
 echo "$passes passed, $failures failed"
 [ $failures -eq 0 ]

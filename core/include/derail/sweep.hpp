@@ -115,10 +115,10 @@ PreparedSweep prepare_sweep(const SweepDefinition& def, const ScenarioLimits& li
 
 // "cases/0007": the directory of case k of n (at least 4 digits).
 std::string case_dir_name(std::size_t k, std::size_t n);
-// The case's run finished: summary.json says completed or unstable (a
-// rerun would give the same bytes), so a resumed sweep skips it (when its
-// scenario.resolved.yaml is also the plan's).
-bool case_is_complete(const std::string& case_dir);
+// The case's run finished — summary.json says completed or unstable (a
+// rerun would give the same bytes) — and its scenario.resolved.yaml hashes
+// to `scenario_hash` (the plan's): a resumed sweep skips it, a merge takes it.
+bool case_is_complete(const std::string& case_dir, const std::string& scenario_hash);
 
 // Which cases of the sweep this process runs: index % count == index_1 - 1.
 struct Shard {
