@@ -73,8 +73,10 @@ kill -TERM $pid
 wait $pid
 status=$?
 check "SIGTERM: exit 143" test $status -eq 143
-check "SIGTERM: case 0 complete, the running one interrupted" \
-  bash -c "grep -Eq '\"status\": *\"completed\"' '$tmp/t/cases/0000/summary.json' && grep -Eq '\"status\": *\"interrupted\"' '$tmp/t/cases/0001/summary.json'"
+check "SIGTERM: case 0 complete" grep -Eq '"status": *"completed"' "$tmp/t/cases/0000/summary.json"
+# The next case was running (its summary then says interrupted) or not yet started.
+check "SIGTERM: no other case complete" \
+  bash -c "! grep -Eqs '\"status\": *\"completed\"' '$tmp/t'/cases/000[123]/summary.json"
 check "SIGTERM: no cases.csv" test ! -e "$tmp/t/cases.csv"
 "$derail" sweep "$slow" --out "$tmp/t" --jobs 2 --no-plot > "$tmp/t2.log" 2>&1
 check "after SIGTERM: resume exits 0" test $? -eq 0
