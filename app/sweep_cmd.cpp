@@ -125,7 +125,7 @@ int cmd_sweep(const SweepArgs& a) {
   if (a.positional.size() != 1) throw SweepUsage("sweep takes one SWEEP file");
   if (a.out.empty()) throw SweepUsage("sweep needs --out DIR");
   // Every case validated before anything is written or run.
-  const derail::PreparedSweep sw = derail::prepare_sweep(derail::load_sweep(a.positional[0]));
+  const derail::PreparedSweep sw = derail::prepare_sweep(derail::load_sweep(a.positional[0]), {}, a.jobs);
   const std::size_t n = sw.scenarios.size();
   if (!a.quiet)
     std::cout << "derail sweep: " << sw.plan.name << ": " << n << " cases"

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -283,9 +284,11 @@ SweepDefinition load_sweep_text(const std::string& text, const std::string& disp
   if (const YAML::Node e = root["envelopes"]) {
     if (!e.IsSequence() || e.size() == 0)
       r.fail(e, "envelopes", "is not a list of timeseries.csv columns (expected e.g. [wheelset_1.y])");
-    d.envelopes_source = r.at(e, "envelopes");
-    for (std::size_t i = 0; i < e.size(); ++i)
-      d.envelopes.push_back(r.scalar(e[i], "envelopes[" + std::to_string(i) + "]", "a column name"));
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      const std::string path = "envelopes[" + std::to_string(i) + "]";
+      d.envelopes.push_back(r.scalar(e[i], path, "a column name"));
+      d.envelope_sources.push_back(r.at(e[i], path));
+    }
   }
 
   // Expansion: the grid parameters in file order, the first slowest; the
@@ -426,6 +429,50 @@ std::vector<std::string> split_csv(const std::string& line) {
   return out;
 }
 
+// Runs work(i) for every i in [0, n) on `jobs` threads, each taking the
+// next index, while keep_going() holds. `work` catches its own exceptions.
+template <class Work, class Go>
+void parallel_for(std::size_t n, int jobs, Work work, Go keep_going) {
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    while (keep_going()) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= n) return;
+      work(i);
+    }
+  };
+  std::vector<std::thread> threads;
+  const int count = std::max(1, std::min(jobs, int(std::min<std::size_t>(n, 1024))));
+  for (int j = 0; j < count; ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+}
+
+// Case k's scenario: the base with the case's overrides. An override's own
+// error is reported at its value in the sweep file (or at its key, for an
+// error in the key path: "--set" columns count in key=value); any other at
+// the base scenario, with the case's overrides.
+Scenario load_scenario_for_case(const SweepDefinition& def, std::size_t k, const ScenarioLimits& limits) {
+  const SweepCase& c = def.cases[k];
+  try {
+    return load_scenario(def.base_path, c.overrides, limits);
+  } catch (const ScenarioError& e) {
+    if (e.file() == "--set")
+      for (std::size_t i = 0; i < c.overrides.size(); ++i) {
+        const std::string& key = c.overrides[i].key_path;
+        const std::string& at = e.key_path();
+        if (at == key || at.starts_with(key + ".") || at.starts_with(key + "[")) {
+          const SweepSource& s = e.column() <= int(key.size()) ? c.key_sources[i] : c.sources[i];
+          throw ScenarioError(s.file, s.line, s.column, s.key,
+                              e.message() + " (sweep case " + std::to_string(k) + ")");
+        }
+      }
+    std::string sets;
+    for (const auto& o : c.overrides) sets += " " + o.key_path + "=" + o.value;
+    throw ScenarioError(e.file(), e.line(), e.column(), e.key_path(),
+                        e.message() + " (sweep case " + std::to_string(k) + ":" + sets + ")");
+  }
+}
+
 // The columns of timeseries.csv for a scenario (built, not run).
 std::vector<std::string> timeseries_columns(const Scenario& sc) {
   World world(sc);
@@ -484,43 +531,36 @@ SweepPlan parse_plan(const std::string& text, const std::string& file) {
   return p;
 }
 
-PreparedSweep prepare_sweep(const SweepDefinition& def, const ScenarioLimits& limits) {
+PreparedSweep prepare_sweep(const SweepDefinition& def, const ScenarioLimits& limits, int jobs) {
   PreparedSweep out;
   out.definition = def;
   out.plan.name = def.name;
   out.plan.base = def.base;
   for (const auto& p : def.parameters) out.plan.parameters.push_back(p.key);
-  for (std::size_t k = 0; k < def.cases.size(); ++k) {
+  // Each case loaded on the pool (loading is some 20 ms for the wagon); the
+  // error reported is the first case's, as a serial loop would give.
+  const std::size_t n = def.cases.size();
+  std::vector<std::optional<Scenario>> scenarios(n);
+  std::vector<std::exception_ptr> errors(n);
+  out.plan.cases.resize(n);
+  parallel_for(n, jobs, [&](std::size_t k) {
     const SweepCase& c = def.cases[k];
-    const std::string which = " (sweep case " + std::to_string(k) + ")";
     try {
-      out.scenarios.push_back(load_scenario(def.base_path, c.overrides, limits));
-    } catch (const ScenarioError& e) {
-      // An override's own error: at its value in the sweep file (or at its
-      // key, for an error in the key path: "--set" columns count in key=value).
-      if (e.file() == "--set")
-        for (std::size_t i = 0; i < c.overrides.size(); ++i) {
-          const std::string& key = c.overrides[i].key_path;
-          const std::string& at = e.key_path();
-          if (at == key || at.starts_with(key + ".") || at.starts_with(key + "[")) {
-            const bool in_key = e.column() <= int(key.size());
-            const SweepSource& s = in_key ? c.key_sources[i] : c.sources[i];
-            throw ScenarioError(s.file, s.line, s.column, s.key, e.message() + which);
-          }
-        }
-      // Else in the base scenario, as the case's overrides made it.
-      std::string sets;
-      for (const auto& o : c.overrides) sets += " " + o.key_path + "=" + o.value;
-      throw ScenarioError(e.file(), e.line(), e.column(), e.key_path(),
-                          e.message() + " (sweep case " + std::to_string(k) + ":" + sets + ")");
+      scenarios[k] = load_scenario_for_case(def, k, limits);
+    } catch (const ScenarioError&) {
+      errors[k] = std::current_exception();
+      return;
     }
-    const std::string resolved = resolved_scenario_yaml(out.scenarios.back());
-    SweepPlan::Case pc;
+    const std::string resolved = resolved_scenario_yaml(*scenarios[k]);
+    SweepPlan::Case& pc = out.plan.cases[k];
     pc.weight = c.weight;
     pc.scenario_hash = fnv1a_hex(resolved);
     const YAML::Node root = YAML::Load(resolved);
     for (const auto& p : def.parameters) pc.values.push_back(resolved_value(root, p.key));
-    out.plan.cases.push_back(std::move(pc));
+  }, [] { return true; });
+  for (std::size_t k = 0; k < n; ++k) {
+    if (errors[k]) std::rethrow_exception(errors[k]);
+    out.scenarios.push_back(std::move(*scenarios[k]));
   }
   // The envelope columns must exist; by default every wheelset's y and every DCP wall's force.
   const std::vector<std::string> cols = timeseries_columns(out.scenarios.front());
@@ -533,8 +573,8 @@ PreparedSweep prepare_sweep(const SweepDefinition& def, const ScenarioLimits& li
     for (std::size_t i = 0; i < def.envelopes.size(); ++i) {
       const std::string& e = def.envelopes[i];
       if (e == "time" || std::find(cols.begin(), cols.end(), e) == cols.end()) {
-        const SweepSource& s = def.envelopes_source;
-        throw ScenarioError(s.file, s.line, s.column, "envelopes[" + std::to_string(i) + "]",
+        const SweepSource& s = def.envelope_sources[i];
+        throw ScenarioError(s.file, s.line, s.column, s.key,
                             "'" + e + "' is not a column of the base scenario's timeseries.csv (expected e.g. " +
                                 cols[1] + ", docs/outputs.md)");
       }
@@ -650,36 +690,28 @@ SweepRunResult run_sweep(const PreparedSweep& sw, const SweepRunOptions& o) {
   }
 
   // The pool: each worker takes the next case; every case has its own World.
-  std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::string error;
-  auto stopped = [&] { return failed.load() || (o.stop != nullptr && o.stop->load() != 0); };
-  auto worker = [&] {
-    while (!stopped()) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= todo.size() || (o.stop_after > 0 && i >= std::size_t(o.stop_after))) return;
-      const std::size_t k = todo[i];
-      RunOptions ro;
-      ro.out_dir = (dir / case_dir_name(k, n)).string();
-      ro.force = true;  // an interrupted earlier attempt's files are replaced
-      ro.stop = o.stop;
-      try {
-        const RunResult r = run_scenario(sw.scenarios[k], ro);
-        const std::lock_guard<std::mutex> lock(mu);
-        if (r.status != "interrupted") {
-          ++res.ran;
-          ev.index = k, ev.skipped = false, ev.status = r.status, ev.wall_time = r.wall_time, ++ev.done;
-          if (o.on_case) o.on_case(ev);
-        }
-      } catch (const std::exception& e) {
-        const std::lock_guard<std::mutex> lock(mu);
-        if (!failed.exchange(true)) error = "case " + std::to_string(k) + ": " + e.what();
+  const std::size_t runs = o.stop_after > 0 ? std::min(todo.size(), std::size_t(o.stop_after)) : todo.size();
+  parallel_for(runs, o.jobs, [&](std::size_t i) {
+    const std::size_t k = todo[i];
+    RunOptions ro;
+    ro.out_dir = (dir / case_dir_name(k, n)).string();
+    ro.force = true;  // an interrupted earlier attempt's files are replaced
+    ro.stop = o.stop;
+    try {
+      const RunResult r = run_scenario(sw.scenarios[k], ro);
+      const std::lock_guard<std::mutex> lock(mu);
+      if (r.status != "interrupted") {
+        ++res.ran;
+        ev.index = k, ev.skipped = false, ev.status = r.status, ev.wall_time = r.wall_time, ++ev.done;
+        if (o.on_case) o.on_case(ev);
       }
+    } catch (const std::exception& e) {
+      const std::lock_guard<std::mutex> lock(mu);
+      if (!failed.exchange(true)) error = "case " + std::to_string(k) + ": " + e.what();
     }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < std::max(1, std::min<int>(o.jobs, int(todo.size()))); ++j) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
+  }, [&] { return !failed.load() && (o.stop == nullptr || o.stop->load() == 0); });
   if (failed) throw std::runtime_error(error);
 
   for (std::size_t k = 0; k < n; ++k)

@@ -170,8 +170,23 @@ TEST(Sweep, PlanRoundTripsAndHoldsTheSiValues) {
 TEST(Sweep, EnvelopeColumnsMustExist) {
   EXPECT_EQ(prepare_error("base: bogie-27kmh-straight.yaml\nparameters:\n  vehicle.speed: [20 km/h]\n"
                           "envelopes: [wheelset_9.y]\n"),
-            "s.yaml:4:12: envelopes[0]: 'wheelset_9.y' is not a column of the base scenario's timeseries.csv "
+            "s.yaml:4:13: envelopes[0]: 'wheelset_9.y' is not a column of the base scenario's timeseries.csv "
             "(expected e.g. bogie_1.x, docs/outputs.md)");
+}
+
+// Loading on threads: the same plan, and the first failing case's error.
+TEST(Sweep, PreparedOnThreadsAsSerially) {
+  const SweepDefinition d = sweep("parameters:\n  vehicle.speed: [20 km/h, 22 km/h, 24 km/h, 26 km/h, 28 km/h]\n");
+  EXPECT_EQ(plan_yaml(prepare_sweep(d, {}, 3).plan), plan_yaml(prepare_sweep(d, {}, 1).plan));
+  const SweepDefinition bad = sweep("parameters:\n  vehicle.speed: [20 km/h, 2 kg, 24 km/h, 2 s, 28 km/h]\n");
+  for (const int jobs : {1, 2, 4}) {
+    try {
+      prepare_sweep(bad, {}, jobs);
+      ADD_FAILURE() << "no error";
+    } catch (const ScenarioError& e) {
+      EXPECT_TRUE(std::string(e.what()).ends_with("(sweep case 1)")) << jobs << ": " << e.what();
+    }
+  }
 }
 
 // The shipped sweeps: every case validates, the grid is as documented.

@@ -77,7 +77,7 @@ struct SweepDefinition {
   long samples = 0;  // Monte Carlo samples (random parameters), 0: none
   std::uint64_t seed = 0;
   std::vector<std::string> envelopes;  // timeseries.csv columns; empty: the default
-  SweepSource envelopes_source;
+  std::vector<SweepSource> envelope_sources;
   std::vector<SweepCase> cases;
 };
 
@@ -110,8 +110,9 @@ struct PreparedSweep {
   SweepPlan plan;
 };
 // Throws ScenarioError: an override's own error points at its value in the
-// sweep file, any other at the base scenario, naming the case.
-PreparedSweep prepare_sweep(const SweepDefinition& def, const ScenarioLimits& limits = {});
+// sweep file, any other at the base scenario, naming the case (the first
+// failing case, whatever `jobs`: the cases are loaded on `jobs` threads).
+PreparedSweep prepare_sweep(const SweepDefinition& def, const ScenarioLimits& limits = {}, int jobs = 1);
 
 // "cases/0007": the directory of case k of n (at least 4 digits).
 std::string case_dir_name(std::size_t k, std::size_t n);
