@@ -189,6 +189,56 @@ TEST(Sweep, PreparedOnThreadsAsSerially) {
   }
 }
 
+// The outputs assembled from hand-made case directories: the row of each
+// case, the envelope's max, min and weighted mean, the worst cases.
+TEST(Sweep, OutputsFromTheCaseDirectories) {
+  test::TempDir tmp;
+  SweepPlan plan;
+  plan.name = "t";
+  plan.base = "b.yaml";
+  plan.parameters = {"vehicle.speed"};
+  plan.envelopes = {"w.y"};
+  const std::string ld[2] = {R"({"a": {"value": 0.5}, "b": {"value": 0.25}})", R"({"a": {"value": 0.125}, "b": {"value": 2}})"};
+  const std::string cells[2] = {R"([{"peak_force": 1000}, {"peak_force": 3000}])", "[]"};
+  const std::string ts[2] = {"time,w.y\n0,0\n0.5,4\n", "time,w.y\n0,2\n0.5,0\n"};
+  for (int k = 0; k < 2; ++k) {
+    const auto dir = tmp.path() / case_dir_name(std::size_t(k), 2);
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "summary.json") << R"({"status": "completed", "wall_time": 1.5, "steps": 10, )"
+                                        << R"("real_time_factor": 2, "lateral_deviation": )" << ld[k]
+                                        << R"(, "dcp_load_cells": )" << cells[k]
+                                        << R"(, "containment": {"contained": )" << (k ? "false" : "true") << "}}";
+    std::ofstream(dir / "metrics.csv") << "instrument,kind,filter,axis,value,unit,time\n"
+                                       << "acc,peak_acceleration,f40,x,1.5,g,0.1\ntr,max_lateral_deviation,,y,0.75,m,0.2\n";
+    std::ofstream(dir / "timeseries.csv") << ts[k];
+    plan.cases.push_back({{k ? "10" : "5"}, k ? 3.0 : 1.0, ""});
+  }
+  std::vector<std::string> files;
+  const auto rows = write_sweep_outputs(plan, tmp.path().string(), Shard{}, &files);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_FALSE(rows[1].contained);
+  EXPECT_EQ(rows[1].max_lateral_deviation, 2);
+  EXPECT_EQ(test::read_file(tmp.path() / "cases.csv"),
+            "case,vehicle.speed,weight,status,contained,max_lateral_deviation,max_lateral_deviation.a,"
+            "max_lateral_deviation.b,dcp_peak_force,acc.f40.ax,tr.max_y,dir\n"
+            "0,5,1,completed,yes,0.5,0.5,0.25,3000,1.5,0.75,cases/0000\n"
+            "1,10,3,completed,no,2,0.125,2,,1.5,0.75,cases/0001\n");
+  // Mean at t = 0: (1*0 + 3*2) / 4; at 0.5: (1*4 + 3*0) / 4.
+  EXPECT_EQ(test::read_file(tmp.path() / "envelope.csv"),
+            "time,cases,w.y.max,w.y.min,w.y.mean\n0,2,2,0,1.5\n0.5,2,4,0,1\n");
+  const std::string json = test::read_file(tmp.path() / "sweep.json");
+  EXPECT_NE(json.find(R"("not_contained": [
+    1
+  ])"), std::string::npos) << json;
+  EXPECT_NE(json.find(R"("max_lateral_deviation": {
+    "value": 2,
+    "case": 1,)"), std::string::npos) << json;
+  EXPECT_NE(json.find(R"("dcp_peak_force": {
+    "value": 3000,
+    "case": 0,)"), std::string::npos) << json;
+  EXPECT_EQ(test::read_file(tmp.path() / "timing.csv"), "case,wall_time,steps,real_time_factor\n0,1.5,10,2\n1,1.5,10,2\n");
+}
+
 // The shipped sweeps: every case validates, the grid is as documented.
 TEST(Sweep, ShippedSweepsPrepare) {
   const PreparedSweep p = prepare_sweep(load_sweep(kScenarios + "/sweeps/speed-x-dcp1-offset.yaml"));
