@@ -261,12 +261,18 @@ std::vector<std::string> plot_sweep(const std::string& sweep_dir, const std::vec
   if (ec) throw PlotError(out.string() + ": cannot create directory: " + ec.message());
   // The data: parameters, max lateral deviation [m], DCP peak [kN] (NaN
   // without walls), contained 1/0; a '#' header so gnuplot reads numbers only.
+  // Over one parameter, in its order (a line through Monte Carlo samples).
+  std::vector<derail::SweepRow> sorted = rows;
+  if (axes == 1)
+    std::stable_sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) {
+      return std::stod(a.values[0]) < std::stod(b.values[0]);
+    });
   const fs::path data = out / "sweep.csv";
   {
     std::string text = "#";
     for (std::size_t i = 0; i < axes; ++i) text += parameters[i] + ",";
     text += "max_lateral_deviation,dcp_peak_force_kN,contained\n";
-    for (const derail::SweepRow& r : rows) {
+    for (const derail::SweepRow& r : sorted) {
       for (std::size_t i = 0; i < axes; ++i) text += r.values[i] + ",";
       derail::append_number(text, r.max_lateral_deviation);
       text += ",";
