@@ -763,8 +763,18 @@ struct Envelope {
       if (it == header.end()) throw std::runtime_error(ts_path.string() + ": no column " + c + " (an envelope)");
       idx.push_back(std::size_t(it - header.begin()));
     }
+    // Only the cells wanted are cut out of each row (a wagon row has some 250).
+    const std::size_t last = idx.empty() ? 0 : *std::max_element(idx.begin(), idx.end());
+    std::vector<std::string> cells(last + 1);
     for (std::size_t r = 0; std::getline(in, line); ++r) {
-      const auto cells = split_csv(line);
+      std::size_t start = 0;
+      for (std::size_t c = 0; c <= last; ++c) {
+        const std::size_t comma = line.find(',', start);
+        if (comma == std::string::npos && c < last)
+          throw std::runtime_error(ts_path.string() + ": row " + std::to_string(r + 2) + " is short");
+        if (c == 0 || std::find(idx.begin(), idx.end(), c) != idx.end()) cells[c] = line.substr(start, comma - start);
+        start = comma + 1;
+      }
       if (r == time.size()) {
         time.push_back(cells[0]);
         rows.emplace_back(cols.size());
@@ -773,7 +783,7 @@ struct Envelope {
                                  " (expected " + time[r] + ", the time grid of the other cases)");
       }
       for (std::size_t j = 0; j < idx.size(); ++j) {
-        const double v = parse_double(cells.at(idx[j]), ts_path.string());
+        const double v = parse_double(cells[idx[j]], ts_path.string());
         Point& p = rows[r][j];
         p.max = p.n ? std::max(p.max, v) : v;
         p.min = p.n ? std::min(p.min, v) : v;
