@@ -158,8 +158,9 @@ void clamps(std::ostream& o, const ValidationInputs& in) {
          "clamps' line before they have fallen below the clamps' tops (80 mm above the sleeper, an "
          "assumption). To be caught, a wheel's flange must drop some 140 mm (40 mm plateau, 28 mm "
          "flange, 74 mm down to the clamp top) within the 90 mm between the rail head and the "
-         "clamp: below about 0.5 m/s of lateral speed. With gentler devices (guide angles 2°–5°) "
-         "the difference ranged from 0 to 0.3 m, not robustly of the study's order. The study's "
+         "clamp: below about 0.5 m/s of lateral speed. With other devices (guide angles 2°–7°, "
+         "guide lengths 1.6–3 m) the difference ranged from −0.3 to +0.3 m, not robustly of the "
+         "study's order. The study's "
          "device is not described; reproducing this needs its geometry or the test's lateral "
          "speed.\n\n";
   }
