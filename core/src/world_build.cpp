@@ -26,7 +26,13 @@ constexpr double kGuideClearance = 0.030;
 constexpr double kSegment = 5.0;
 constexpr double kRailHullTolerance = 2e-4;  // [m] rail-head hull vs the profile table (hull margin 1 mm)
 
-// Colours for drawing, linear RGB.
+
+ScenePart box_part(const Vec3& half, const Vec3& offset = Vec3::Zero()) {
+  return {ScenePart::Kind::Box, half, offset};
+}
+
+}  // namespace
+
 std::array<float, 3> colour_of(const std::string& category) {
   if (category == "slab") return {0.62f, 0.62f, 0.60f};
   if (category == "sleeper") return {0.50f, 0.50f, 0.47f};
@@ -38,12 +44,6 @@ std::array<float, 3> colour_of(const std::string& category) {
   if (category == "wheelset") return {0.32f, 0.28f, 0.24f};
   return {0.6f, 0.6f, 0.6f};
 }
-
-ScenePart box_part(const Vec3& half, const Vec3& offset = Vec3::Zero()) {
-  return {ScenePart::Kind::Box, half, offset};
-}
-
-}  // namespace
 
 btCollisionShape* World::Impl::shape_from(const std::vector<ScenePart>& parts) {
   auto child = [this](const ScenePart& p) -> btCollisionShape* {

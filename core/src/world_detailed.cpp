@@ -10,17 +10,8 @@
 namespace derail {
 namespace {
 
-// Frame parts are drawn in world_build.cpp's frame colour.
-constexpr std::array<float, 3> kFrameColour = {0.10f, 0.10f, 0.11f};
-
 Mat3 rotation_of(const BodyState& s) { return s.orientation.toRotationMatrix(); }
 
-// Force of a stop on a deflection x: nothing within +-clearance, then
-// `stiffness` beyond it, against the deflection.
-double stop_force(double x, double clearance, double stiffness) {
-  const double over = std::abs(x) - clearance;
-  return over > 0 ? -std::copysign(stiffness * over, x) : 0.0;
-}
 double stop_energy(double x, double clearance, double stiffness) {
   const double over = std::max(0.0, std::abs(x) - clearance);
   return 0.5 * stiffness * over * over;
@@ -68,7 +59,7 @@ int World::Impl::build_detailed_frame(int bogie, double bx, std::vector<int>& se
     const BodyRole role = p.suffix.empty() ? BodyRole::BogieFrame : BodyRole::SideFrame;
     const int id = add_body(name + p.suffix, role, p.mass, p.inertia, shape_from(p.parts),
                             cg + p.offset, group::vehicle, group::vehicle_mask);
-    describe_body(id, "frame", "", p.parts, kFrameColour);  // no mesh: drawn from its parts
+    describe_body(id, "frame", "", p.parts, colour_of("frame"));  // no mesh: drawn from its parts
     ids.push_back(id);
   }
   // The bolster (and its share of a car body) on the two nests, at rest.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <string>
@@ -135,6 +136,16 @@ struct TrackSlot {
   bool in_world = false;
   bool retired = false;    // a broken sleeper's held object: never again
 };
+
+// Force of a stop on a deflection x: nothing within +-clearance, then
+// `stiffness` beyond it, against the deflection (pedestal stops, nest stops).
+inline double stop_force(double x, double clearance, double stiffness) {
+  const double over = std::abs(x) - clearance;
+  return over > 0 ? -std::copysign(stiffness * over, x) : 0.0;
+}
+
+// Colours for drawing, linear RGB, by category ("slab", "frame", ...).
+std::array<float, 3> colour_of(const std::string& category);
 
 struct World::Impl {
   explicit Impl(const Scenario& s);

@@ -95,15 +95,6 @@ std::pair<Vec3, Vec3> World::Impl::seat_deflection(const Seat& seat) const {
           rf.transpose() * (box_pt.velocity - seat_pt.velocity)};
 }
 
-namespace {
-// Force of a pedestal stop on a deflection x: nothing within +-clearance,
-// then `stiffness` beyond it, against the deflection.
-double pedestal_stop(double x, double clearance, double stiffness) {
-  const double over = std::abs(x) - clearance;
-  return over > 0 ? std::copysign(stiffness * over, x) : 0.0;
-}
-}  // namespace
-
 void World::Impl::apply_suspension() {
   const PrimarySuspensionSpec& ps = scenario.vehicle.bogie.primary;
   for (size_t i = 0; i < seat_defs.size(); ++i) {
@@ -122,9 +113,9 @@ void World::Impl::apply_suspension() {
     if (compression < -ps.lift_stop)  // the pedestal holds the box: the wheelset stays in its bogie
       fz += k_stop * (compression + ps.lift_stop) + ps.vertical_damping * dv.z();
     const Vec3 local(ps.longitudinal_stiffness * d.x() + ps.longitudinal_damping * dv.x() +
-                         pedestal_stop(d.x(), ps.longitudinal_stop, k_stop),
+                         -stop_force(d.x(), ps.longitudinal_stop, k_stop),
                      ps.lateral_stiffness * d.y() + ps.lateral_damping * dv.y() +
-                         pedestal_stop(d.y(), ps.lateral_stop, k_stop),
+                         -stop_force(d.y(), ps.lateral_stop, k_stop),
                      fz);
     const Vec3 on_frame = rf * local;
     // On the frame at the axle box, not at the seat: the stiffness acts in
