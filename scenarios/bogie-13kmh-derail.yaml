@@ -103,16 +103,16 @@ instruments:
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g).
 expect:
   max_lateral_deviation:
-    - {point: wheelset_1, min: 299 mm, max: 377 mm}
-    - {point: wheelset_2, min: 323 mm, max: 406 mm}
-    - {point: body.front, min: 339 mm, max: 425 mm}
-    - {point: body.centre, min: 295 mm, max: 371 mm}
-    - {point: body.rear, min: 342 mm, max: 429 mm}
+    - {point: wheelset_1, min: 732 mm, max: 905 mm}
+    - {point: wheelset_2, min: 507 mm, max: 630 mm}
+    - {point: body.front, min: 794 mm, max: 982 mm}
+    - {point: body.centre, min: 619 mm, max: 768 mm}
+    - {point: body.rear, min: 445 mm, max: 555 mm}
   peak_acceleration:
-    - {sensor: bolster, filter: butterworth-40Hz, axis: x, min: 9.06 g, max: 14.84 g}
-    - {sensor: bolster, filter: butterworth-40Hz, axis: y, min: 3.36 g, max: 6.29 g}
-    - {sensor: bolster, filter: butterworth-40Hz, axis: z, min: 17.67 g, max: 27.76 g}
-    - {sensor: bolster, filter: butterworth-180Hz, axis: x, min: 20.28 g, max: 31.67 g}
-    - {sensor: bolster, filter: butterworth-180Hz, axis: y, min: 3.69 g, max: 6.78 g}
-    - {sensor: bolster, filter: butterworth-180Hz, axis: z, min: 37.43 g, max: 57.39 g}
+    - {sensor: bolster, filter: butterworth-40Hz, axis: x, min: 7.13 g, max: 11.94 g}
+    - {sensor: bolster, filter: butterworth-40Hz, axis: y, min: 2.97 g, max: 5.70 g}
+    - {sensor: bolster, filter: butterworth-40Hz, axis: z, min: 18.56 g, max: 29.09 g}
+    - {sensor: bolster, filter: butterworth-180Hz, axis: x, min: 22.00 g, max: 34.25 g}
+    - {sensor: bolster, filter: butterworth-180Hz, axis: y, min: 13.24 g, max: 21.11 g}
+    - {sensor: bolster, filter: butterworth-180Hz, axis: z, min: 34.95 g, max: 53.67 g}
   contained: true

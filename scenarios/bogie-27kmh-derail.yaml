@@ -97,16 +97,16 @@ instruments:
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g).
 expect:
   max_lateral_deviation:
-    - {point: wheelset_1, min: 736 mm, max: 910 mm}
-    - {point: wheelset_2, min: 638 mm, max: 791 mm}
-    - {point: body.front, min: 817 mm, max: 1010 mm}
-    - {point: body.centre, min: 683 mm, max: 846 mm}
-    - {point: body.rear, min: 631 mm, max: 782 mm}
+    - {point: wheelset_1, min: 738 mm, max: 913 mm}
+    - {point: wheelset_2, min: 599 mm, max: 744 mm}
+    - {point: body.front, min: 807 mm, max: 998 mm}
+    - {point: body.centre, min: 669 mm, max: 829 mm}
+    - {point: body.rear, min: 575 mm, max: 714 mm}
   peak_acceleration:
-    - {sensor: bolster, filter: butterworth-40Hz, axis: x, min: 7.18 g, max: 12.01 g}
-    - {sensor: bolster, filter: butterworth-40Hz, axis: y, min: 12.83 g, max: 20.50 g}
-    - {sensor: bolster, filter: butterworth-40Hz, axis: z, min: 12.16 g, max: 19.49 g}
+    - {sensor: bolster, filter: butterworth-40Hz, axis: x, min: 7.19 g, max: 12.03 g}
+    - {sensor: bolster, filter: butterworth-40Hz, axis: y, min: 9.54 g, max: 15.56 g}
+    - {sensor: bolster, filter: butterworth-40Hz, axis: z, min: 11.99 g, max: 19.24 g}
     - {sensor: bolster, filter: butterworth-180Hz, axis: x, min: 26.56 g, max: 41.09 g}
-    - {sensor: bolster, filter: butterworth-180Hz, axis: y, min: 37.41 g, max: 57.37 g}
+    - {sensor: bolster, filter: butterworth-180Hz, axis: y, min: 41.75 g, max: 63.88 g}
     - {sensor: bolster, filter: butterworth-180Hz, axis: z, min: 41.62 g, max: 63.68 g}
   contained: true

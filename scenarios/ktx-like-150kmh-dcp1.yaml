@@ -175,47 +175,47 @@ instrument_rate: 1000 Hz
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g), DCP peak force +-15 %.
 expect:
   max_lateral_deviation:
-    - {point: car_1.wheelset_1, min: 264 mm, max: 334 mm}
-    - {point: car_1.wheelset_2, min: 271 mm, max: 342 mm}
-    - {point: car_1.wheelset_3, min: 251 mm, max: 318 mm}
-    - {point: car_1.wheelset_4, min: 366 mm, max: 459 mm}
-    - {point: car_2.wheelset_1, min: 246 mm, max: 311 mm}
-    - {point: car_2.wheelset_2, min: 251 mm, max: 318 mm}
-    - {point: car_2.wheelset_3, min: 336 mm, max: 422 mm}
-    - {point: car_2.wheelset_4, min: 494 mm, max: 615 mm}
-    - {point: car_3.wheelset_3, min: 248 mm, max: 315 mm}
-    - {point: car_3.wheelset_4, min: 259 mm, max: 328 mm}
-    - {point: car_4.wheelset_3, min: 38 mm, max: 57 mm}
-    - {point: car_4.wheelset_4, min: 2 mm, max: 14 mm}
+    - {point: car_1.wheelset_1, min: 209 mm, max: 267 mm}
+    - {point: car_1.wheelset_2, min: 233 mm, max: 296 mm}
+    - {point: car_1.wheelset_3, min: 214 mm, max: 272 mm}
+    - {point: car_1.wheelset_4, min: 234 mm, max: 297 mm}
+    - {point: car_2.wheelset_1, min: 251 mm, max: 318 mm}
+    - {point: car_2.wheelset_2, min: 254 mm, max: 322 mm}
+    - {point: car_2.wheelset_3, min: 245 mm, max: 310 mm}
+    - {point: car_2.wheelset_4, min: 252 mm, max: 319 mm}
+    - {point: car_3.wheelset_3, min: 252 mm, max: 319 mm}
+    - {point: car_3.wheelset_4, min: 248 mm, max: 314 mm}
+    - {point: car_4.wheelset_3, min: 42 mm, max: 62 mm}
+    - {point: car_4.wheelset_4, min: 4 mm, max: 16 mm}
     - {point: car_5.wheelset_3, min: 0 mm, max: 6 mm}
     - {point: car_5.wheelset_4, min: 0 mm, max: 6 mm}
-    - {point: car_1.body.front, min: 412 mm, max: 515 mm}
-    - {point: car_1.body.centre, min: 237 mm, max: 300 mm}
-    - {point: car_1.body.rear, min: 189 mm, max: 242 mm}
-    - {point: car_2.body.front, min: 217 mm, max: 276 mm}
-    - {point: car_2.body.centre, min: 223 mm, max: 284 mm}
-    - {point: car_2.body.rear, min: 457 mm, max: 569 mm}
-    - {point: car_3.body.front, min: 424 mm, max: 529 mm}
-    - {point: car_3.body.centre, min: 342 mm, max: 429 mm}
-    - {point: car_3.body.rear, min: 286 mm, max: 361 mm}
-    - {point: car_4.body.front, min: 260 mm, max: 329 mm}
-    - {point: car_4.body.centre, min: 143 mm, max: 185 mm}
-    - {point: car_4.body.rear, min: 28 mm, max: 45 mm}
-    - {point: car_5.body.front, min: 2 mm, max: 14 mm}
-    - {point: car_5.body.centre, min: 0 mm, max: 11 mm}
-    - {point: car_5.body.rear, min: 2 mm, max: 13 mm}
+    - {point: car_1.body.front, min: 226 mm, max: 287 mm}
+    - {point: car_1.body.centre, min: 86 mm, max: 116 mm}
+    - {point: car_1.body.rear, min: 242 mm, max: 307 mm}
+    - {point: car_2.body.front, min: 268 mm, max: 339 mm}
+    - {point: car_2.body.centre, min: 199 mm, max: 254 mm}
+    - {point: car_2.body.rear, min: 211 mm, max: 270 mm}
+    - {point: car_3.body.front, min: 246 mm, max: 312 mm}
+    - {point: car_3.body.centre, min: 145 mm, max: 188 mm}
+    - {point: car_3.body.rear, min: 219 mm, max: 278 mm}
+    - {point: car_4.body.front, min: 233 mm, max: 296 mm}
+    - {point: car_4.body.centre, min: 107 mm, max: 141 mm}
+    - {point: car_4.body.rear, min: 26 mm, max: 43 mm}
+    - {point: car_5.body.front, min: 5 mm, max: 17 mm}
+    - {point: car_5.body.centre, min: 2 mm, max: 13 mm}
+    - {point: car_5.body.rear, min: 3 mm, max: 15 mm}
   peak_acceleration:
-    - {sensor: power_car, filter: butterworth-40Hz, axis: x, min: 5.43 g, max: 9.39 g}
-    - {sensor: power_car, filter: butterworth-40Hz, axis: y, min: 2.30 g, max: 4.71 g}
-    - {sensor: power_car, filter: butterworth-40Hz, axis: z, min: 6.54 g, max: 11.06 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: x, min: 20.11 g, max: 31.42 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: y, min: 4.49 g, max: 7.98 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: z, min: 19.16 g, max: 29.99 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 1.45 g, max: 3.43 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: y, min: 3.43 g, max: 6.40 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: z, min: 11.89 g, max: 19.08 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 3.67 g, max: 6.76 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: y, min: 7.11 g, max: 11.92 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: z, min: 21.34 g, max: 33.27 g}
-  dcp_peak_force: {min: 5298 kN, max: 7168 kN}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: x, min: 2.72 g, max: 5.32 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: y, min: 1.34 g, max: 3.27 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: z, min: 4.82 g, max: 8.49 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: x, min: 7.06 g, max: 11.84 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: y, min: 3.11 g, max: 5.91 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: z, min: 11.54 g, max: 18.56 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 1.02 g, max: 2.78 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: y, min: 1.47 g, max: 3.45 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: z, min: 4.40 g, max: 7.85 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 3.66 g, max: 6.74 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: y, min: 3.49 g, max: 6.49 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: z, min: 10.69 g, max: 17.28 g}
+  dcp_peak_force: {min: 7781 kN, max: 10527 kN}
   contained: true

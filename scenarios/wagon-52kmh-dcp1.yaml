@@ -142,23 +142,23 @@ expect:
   max_lateral_deviation:
     - {point: wheelset_1, min: 304 mm, max: 383 mm}
     - {point: wheelset_2, min: 262 mm, max: 331 mm}
-    - {point: wheelset_3, min: 246 mm, max: 312 mm}
-    - {point: wheelset_4, min: 245 mm, max: 310 mm}
+    - {point: wheelset_3, min: 241 mm, max: 305 mm}
+    - {point: wheelset_4, min: 239 mm, max: 304 mm}
     - {point: body.front, min: 384 mm, max: 480 mm}
-    - {point: body.centre, min: 236 mm, max: 300 mm}
-    - {point: body.rear, min: 246 mm, max: 312 mm}
+    - {point: body.centre, min: 193 mm, max: 248 mm}
+    - {point: body.rear, min: 215 mm, max: 274 mm}
   peak_acceleration:
     - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 7.37 g, max: 12.31 g}
     - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 9.86 g, max: 16.04 g}
     - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 6.95 g, max: 11.67 g}
     - {sensor: bolster_1, filter: butterworth-180Hz, axis: x, min: 14.71 g, max: 23.31 g}
     - {sensor: bolster_1, filter: butterworth-180Hz, axis: y, min: 21.83 g, max: 34.00 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 18.85 g, max: 29.52 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 4.61 g, max: 8.16 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 18.62 g, max: 29.19 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 4.59 g, max: 8.13 g}
     - {sensor: body, filter: butterworth-40Hz, axis: y, min: 4.01 g, max: 7.27 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 3.59 g, max: 6.63 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 4.63 g, max: 8.19 g}
     - {sensor: body, filter: butterworth-180Hz, axis: x, min: 9.77 g, max: 15.90 g}
     - {sensor: body, filter: butterworth-180Hz, axis: y, min: 8.01 g, max: 13.27 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: z, min: 8.69 g, max: 14.29 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: z, min: 10.74 g, max: 17.36 g}
   dcp_peak_force: {min: 2193 kN, max: 2967 kN}
   contained: true

@@ -142,25 +142,25 @@ instruments:
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g), DCP peak force +-15 %.
 expect:
   max_lateral_deviation:
-    - {point: wheelset_1, min: 80 mm, max: 108 mm}
+    - {point: wheelset_1, min: 80 mm, max: 109 mm}
     - {point: wheelset_2, min: 83 mm, max: 113 mm}
-    - {point: wheelset_3, min: 79 mm, max: 108 mm}
-    - {point: wheelset_4, min: 85 mm, max: 115 mm}
-    - {point: body.front, min: 88 mm, max: 119 mm}
-    - {point: body.centre, min: 70 mm, max: 96 mm}
+    - {point: wheelset_3, min: 77 mm, max: 105 mm}
+    - {point: wheelset_4, min: 82 mm, max: 111 mm}
+    - {point: body.front, min: 77 mm, max: 106 mm}
+    - {point: body.centre, min: 53 mm, max: 76 mm}
     - {point: body.rear, min: 106 mm, max: 141 mm}
   peak_acceleration:
     - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 5.87 g, max: 10.06 g}
     - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 14.13 g, max: 22.44 g}
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 2.15 g, max: 4.48 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 2.16 g, max: 4.48 g}
     - {sensor: bolster_1, filter: butterworth-180Hz, axis: x, min: 16.49 g, max: 25.99 g}
     - {sensor: bolster_1, filter: butterworth-180Hz, axis: y, min: 43.92 g, max: 67.13 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 7.23 g, max: 12.09 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 4.78 g, max: 8.42 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 6.32 g, max: 10.73 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 5.10 g, max: 8.90 g}
     - {sensor: body, filter: butterworth-40Hz, axis: y, min: 4.95 g, max: 8.67 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 1.01 g, max: 2.77 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 1.76 g, max: 3.90 g}
     - {sensor: body, filter: butterworth-180Hz, axis: x, min: 13.80 g, max: 21.95 g}
     - {sensor: body, filter: butterworth-180Hz, axis: y, min: 15.06 g, max: 23.84 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: z, min: 3.61 g, max: 6.66 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: z, min: 3.87 g, max: 7.05 g}
   dcp_peak_force: {min: 2242 kN, max: 3034 kN}
   contained: true

@@ -77,11 +77,13 @@ void InstrumentRecorder::observe(const World& world) {
 
 namespace {
 
-// Largest |x| and its index (the first one on ties).
-std::pair<double, std::size_t> abs_peak(const std::vector<double>& x) {
+// Largest |x| and its index (the first one on ties), leaving out `skip`
+// samples at each end when the signal is longer than both.
+std::pair<double, std::size_t> abs_peak(const std::vector<double>& x, std::size_t skip = 0) {
+  if (x.size() <= 2 * skip) skip = 0;
   double best = 0;
-  std::size_t at = 0;
-  for (std::size_t i = 0; i < x.size(); ++i)
+  std::size_t at = skip;
+  for (std::size_t i = skip; i + skip < x.size(); ++i)
     if (std::abs(x[i]) > best) best = std::abs(x[i]), at = i;
   return {best, at};
 }
@@ -120,7 +122,10 @@ std::vector<InstrumentMetric> acceleration_peaks(const std::string& name, const 
     for (int k = 0; k < 3; ++k) {
       const std::vector<double>& x = *axes[size_t(k)];
       const std::vector<double> y = f.zero_phase ? filtfilt(filter, x) : filter_causal(filter, x);
-      const auto [value, at] = abs_peak(y);
+      // Within the padding's length of either end a zero-phase result
+      // follows the end sample, not the signal (the run may stop in the
+      // middle of an impact: its last raw sample became a 31 g "peak").
+      const auto [value, at] = abs_peak(y, f.zero_phase ? filter.edge_pad : 0);
       out.push_back({name, "peak_acceleration", f.name, kAxes[k], value / kStandardGravity, "g", times[at]});
     }
   }

@@ -46,17 +46,17 @@ TimeSeriesRecorder::TimeSeriesRecorder(const Scenario& scenario, const World& wo
     const bool axle = c.type == 3;
     if (c.type == 1) {
       maxima_.dcp_clearance.push_back({name, 0, 0, "", false, c.width});
-      faces_.push_back({{c.start, c.end, c.offset + c.width / 2, +1, 0, axle},
-                        {c.start, c.end, c.offset - c.width / 2, -1, 1, axle}});
+      faces_.push_back({{c.start, c.end, c.offset + c.width / 2, +1, 0, axle, &c},
+                        {c.start, c.end, c.offset - c.width / 2, -1, 1, axle, &c}});
       continue;
     }
     if (c.side != "right") {
       maxima_.dcp_clearance.push_back({c.side == "both" ? name + ".left" : name, 0, 0, "", false, c.width});
-      faces_.push_back({{c.start, c.end, c.offset, -1, 0, axle}});
+      faces_.push_back({{c.start, c.end, c.offset, -1, 0, axle, &c}});
     }
     if (c.side != "left") {
       maxima_.dcp_clearance.push_back({c.side == "both" ? name + ".right" : name, 0, 0, "", false, c.width});
-      faces_.push_back({{c.start, c.end, -c.offset, +1, 1, axle}});
+      faces_.push_back({{c.start, c.end, -c.offset, +1, 1, axle, &c}});
     }
   }
 
@@ -202,7 +202,8 @@ void TimeSeriesRecorder::measure_clearance(const World& world, double t) {
         // Type 1: the left wheel's inner face must stay left of the wall's
         // left face (+y side); an outside wall on the left: the left
         // wheel's outer face must stay right of it (-y side).
-        const double gap = f.facing > 0 ? lo - f.y : f.y - hi;
+        const double face = f.y - f.facing * f.wall->face_setback(s.position.x());
+        const double gap = f.facing > 0 ? lo - face : face - hi;
         if (gap < -c.width) breach(c.wall + ": " + world.bodies()[size_t(id.index)].name + " crossed it", t);
         if (!c.seen || gap < c.min) {
           c.min = gap, c.time = t, c.seen = true;

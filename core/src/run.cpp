@@ -294,6 +294,17 @@ std::string summary_json(const Scenario& sc, const RunResult& r) {
     if (e.type == "dcp_contact")
       j.begin_object().value("time", e.time).value("wall", e.subject).value("detail", e.detail).end_object();
   j.end_array();
+  // Head-on strikes of a wall's end: a blunt end's hazard (docs/derailment.md).
+  j.begin_array("dcp_end_strikes");
+  for (const Event& e : r.events)
+    if (e.type == "dcp_end_strike")
+      j.begin_object()
+          .value("time", e.time)
+          .value("wall", e.subject)
+          .value("detail", e.detail)
+          .value("peak_longitudinal_force", e.value)
+          .end_object();
+  j.end_array();
   j.begin_array("dcp_load_cells");
   for (const LoadCell& c : r.load_cells)
     j.begin_object()

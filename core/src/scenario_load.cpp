@@ -585,6 +585,12 @@ void serialize(A& a, DerailmentDeviceSpec& x) {
 }
 
 template <class A>
+void serialize(A& a, FlareSpec& x) {
+  a.quantity("length", x.length, dim::length);
+  a.quantity("offset", x.offset, dim::length);
+}
+
+template <class A>
 void serialize(A& a, ContainmentSpec& x) {
   a.integer("type", x.type, kRequired);
   a.string("side", x.side);
@@ -595,6 +601,8 @@ void serialize(A& a, ContainmentSpec& x) {
   a.quantity("width", x.width, dim::length);
   a.quantity("load_cell_length", x.load_cell_length, dim::length);
   a.optional_quantity("stiffness", x.stiffness, dim::stiffness);
+  a.optional_mapping("entry_flare", x.entry_flare);
+  a.optional_mapping("exit_flare", x.exit_flare);
 }
 
 template <class A>
@@ -1369,6 +1377,21 @@ void validate_derailment(const Scenario& s, const Validator& v, double vehicle_f
     v.positive(p + ".width", c.width, length);
     v.positive(p + ".load_cell_length", c.load_cell_length, length);
     if (c.stiffness) v.positive(p + ".stiffness", *c.stiffness, dim::stiffness);
+    // Flares: within the wall, and the wall at least 0.1 m thick at its tip
+    // (a type 1 wall is set back on both faces).
+    const double flared = (c.entry_flare ? c.entry_flare->length : 0.0) + (c.exit_flare ? c.exit_flare->length : 0.0);
+    for (const auto& [key, flare] : {std::pair{".entry_flare", &c.entry_flare}, std::pair{".exit_flare", &c.exit_flare}}) {
+      if (!*flare) continue;
+      const FlareSpec& f = **flare;
+      v.positive(p + key + ".length", f.length, length);
+      if (f.length > 0 && !(flared <= c.end - c.start))
+        v.out_of_range(p + key + ".length", f.length, length,
+                       "the flares together no longer than the wall (" +
+                           format_quantity(c.end - c.start, length) + ")");
+      const double faces = c.type == 1 ? 2.0 : 1.0;
+      const double deepest = std::round((c.width - 0.1) / faces * 1e9) / 1e9;  // [m], printed without noise
+      v.range(p + key + ".offset", f.offset, length, 0.0, true, deepest, false);
+    }
     const double inner_rail_face = tr.gauge / 2 - 0.05;  // clear of the flangeway
     const double outer_rail_face = tr.gauge / 2 + tr.rail.head_width + 0.02;
     if (c.type == 1 && !(std::abs(c.offset) + c.width / 2 <= inner_rail_face))

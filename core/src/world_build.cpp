@@ -247,6 +247,7 @@ std::pair<int, int> World::Impl::add_track_run(const std::string& name, const st
     last = add_track_box(n == 1 ? name : name + "." + std::to_string(i), category,
                          {len / 2, half_yz.x(), half_yz.y()},
                          {x0 + (i + 0.5) * len, centre_yz.x(), centre_yz.y()}, grp, kind, index);
+    mark_joined_ends(*track_objects[size_t(last)], i > 0, i < n - 1);
     if (first < 0) first = last;
   }
   return {first, last};
@@ -395,14 +396,20 @@ void World::Impl::build_containment() {
       if (c.side != "right") faces.push_back({c.side == "both" ? name + ".left" : name, c.offset + c.width / 2});
       if (c.side != "left") faces.push_back({c.side == "both" ? name + ".right" : name, -(c.offset + c.width / 2)});
     }
+    // The straight part between the flares, in cells of load_cell_length.
+    const double x0 = c.start + (c.entry_flare ? c.entry_flare->length : 0.0);
+    const double x1 = c.end - (c.exit_flare ? c.exit_flare->length : 0.0);
+    const int straight_cells = x1 > x0 ? std::max(1, int(std::ceil((x1 - x0) / c.load_cell_length - 1e-9))) : 0;
     for (const auto& [wall_name, y] : faces) {
       Wall w;
       w.spec = int(i);
       w.name = wall_name;
       w.x0 = c.start;
       w.x1 = c.end;
-      w.cell_length = c.load_cell_length;
-      const size_t cells = size_t(std::ceil((c.end - c.start) / c.load_cell_length - 1e-9));
+      if (c.entry_flare) w.cell_x.push_back(c.start);
+      for (int k = 0; k <= straight_cells; ++k) w.cell_x.push_back(x0 + (x1 - x0) * k / straight_cells);
+      if (c.exit_flare) w.cell_x.push_back(c.end);
+      const size_t cells = w.cell_x.size() - 1;
       w.segment_force.assign(cells, 0.0);
       w.segment_peak.assign(cells, 0.0);
       w.segment_peak_time.assign(cells, 0.0);
@@ -410,12 +417,52 @@ void World::Impl::build_containment() {
       w.window.assign(cells, std::vector<double>(size_t(std::max(1L, std::lround(kLoadCellWindow / dt))), 0.0));
       w.window_sum.assign(cells, 0.0);
       w.segment_impulse.assign(cells, 0.0);
-      // One box per load cell.
-      const auto [first, last] = add_track_run(wall_name, "dcp", c.start, c.end, {c.width / 2, h / 2},
-                                               {y, slab_top + h / 2}, group::dcp, ObjectKind::dcp,
-                                               int(walls.size()), c.load_cell_length);
+      // One box per load cell; a flare is a yawed box for each guiding face,
+      // narrower by the set-back so that its back stays inside the wall's line.
+      const int index = int(walls.size());
+      std::vector<int> objects;
+      if (straight_cells > 0) {
+        const auto [first, last] = add_track_run(wall_name, "dcp", x0, x1, {c.width / 2, h / 2},
+                                                 {y, slab_top + h / 2}, group::dcp, ObjectKind::dcp,
+                                                 index, (x1 - x0) / straight_cells + 1e-9);
+        for (int obj = first; obj <= last; ++obj) objects.push_back(obj);
+        mark_joined_ends(*track_objects[size_t(first)], c.entry_flare.has_value(), false);
+        mark_joined_ends(*track_objects[size_t(last)], false, c.exit_flare.has_value());
+      }
+      for (const auto& [flare, at_start] : {std::pair{&c.entry_flare, true}, std::pair{&c.exit_flare, false}}) {
+        if (!*flare) continue;
+        const FlareSpec& f = **flare;
+        // Guiding faces of this wall: type 1 both sides (+y face guides the
+        // left wheels), an outside wall its inner face.
+        std::vector<double> face_normals;  // +1: the face looks towards +y
+        if (c.type == 1) face_normals = {+1.0, -1.0};
+        else face_normals = {y > 0 ? -1.0 : +1.0};
+        const double piece = c.type == 1 ? c.width / 2 : c.width;  // across, before the set-back
+        for (double n : face_normals) {
+          const double thick = piece - f.offset;
+          const double angle = std::atan2(f.offset, f.length);
+          // The face runs from (tip, face - n * offset) to (joint, face).
+          const double face = y + n * c.width / 2;
+          const double tip_x = at_start ? c.start : c.end, joint_x = at_start ? x0 : x1;
+          const double mid_face = face - n * f.offset / 2;
+          // Yaw that turns the face from its line at the joint towards the
+          // wall's centre at the tip.
+          const double yaw = (at_start ? 1.0 : -1.0) * n * angle;
+          const Eigen::Quaterniond q(Eigen::AngleAxisd(yaw, Vec3::UnitZ()));
+          // From the face's middle, half the thickness back across the box.
+          const Vec3 across(-std::sin(yaw), std::cos(yaw), 0);
+          const Vec3 centre = Vec3((tip_x + joint_x) / 2, mid_face, slab_top + h / 2) - n * thick / 2 * across;
+          const std::string part = wall_name + (at_start ? ".entry_flare" : ".exit_flare") +
+                                   (c.type == 1 ? (n > 0 ? ".left" : ".right") : "");
+          const int obj = add_track_box(part, "dcp", {std::hypot(f.length, f.offset) / 2, thick / 2, h / 2},
+                                        centre, group::dcp, ObjectKind::dcp, index, q);
+          // Its end at the joint continues into the straight part.
+          mark_joined_ends(*track_objects[size_t(obj)], !at_start && straight_cells > 0, at_start && straight_cells > 0);
+          objects.push_back(obj);
+        }
+      }
       if (c.stiffness)
-        for (int obj = first; obj <= last; ++obj)
+        for (int obj : objects)
           track_objects[size_t(obj)]->setContactStiffnessAndDamping(*c.stiffness,
                                                                     scenario.materials.concrete.damping);
       walls.push_back(std::move(w));
@@ -560,8 +607,9 @@ void World::Impl::build_vehicle() {
 
 World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   collision_config = std::make_unique<btDefaultCollisionConfiguration>();
-  dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
+  dispatcher = std::make_unique<SeamlessDispatcher>(collision_config.get());
   cull.install(*dispatcher);
+  dispatcher->after_narrow_phase = [this] { absorb_handover_overlaps(); };
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<btSequentialImpulseConstraintSolver>();
   dynamics = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),
@@ -585,6 +633,8 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   on_rail.assign(wheelsets.size(), {true, true});
   previous_gap.assign(wheelsets.size(), {0.0, 0.0});
   side_entry.assign(wheelsets.size(), {false, false});
+  beside_overlap.assign(wheelsets.size(), {INFINITY, INFINITY});
+  handover_overlap.assign(wheelsets.size(), {0.0, 0.0});
   external_forces.assign(rigid.size(), Vec3::Zero());
   read_states(true);
 }

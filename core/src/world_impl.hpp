@@ -13,6 +13,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include "collision_cull.hpp"
+#include "seam_filter.hpp"
 #include "derail/suspension.hpp"
 #include "derail/vehicle_layout.hpp"
 #include "derail/vehicle_outline.hpp"
@@ -74,7 +75,7 @@ struct Wall {
   int spec = 0;                // index into scenario.containment
   std::string name;            // "dcp_1", "dcp_2.left"
   double x0 = 0, x1 = 0;
-  double cell_length = 0;
+  std::vector<double> cell_x;  // load cell boundaries, x0 ... x1 (a flare is one cell)
   std::vector<double> segment_force;    // this step, lateral |Fy| per load cell [N]
   // The peak load is that of the force averaged over the last 1 ms (a load
   // cell's bandwidth): a single step's contact force depends on the step.
@@ -87,9 +88,14 @@ struct Wall {
   std::vector<double> segment_impulse;  // integral of |Fy| over time [N s]
   double force = 0;                     // this step, whole wall [N]
   bool touched = false;
-  // Vehicle parts in a contact episode with the wall (name, steps since
-  // they last touched it): an episode ends after 10 ms without contact.
-  std::vector<std::pair<std::string, int>> in_contact;
+  // Vehicle parts in a contact episode with the wall: an episode ends after
+  // 10 ms without contact.
+  struct Episode {
+    std::string part;
+    int quiet_steps = 0;     // since the part last touched the wall
+    int end_strike = -1;     // index of its dcp_end_strike event, once it struck end-on
+  };
+  std::vector<Episode> in_contact;
 };
 
 // Primary suspension seat: frame point and axle box coincide at rest.
@@ -176,7 +182,7 @@ struct World::Impl {
   Scenario scenario;
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
   CollisionCull cull;  // before the dispatcher that uses it
-  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<SeamlessDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
   std::unique_ptr<btDiscreteDynamicsWorld> dynamics;
@@ -224,6 +230,12 @@ struct World::Impl {
   // profile came over the rail head from beside it (see apply_wheel_rail).
   std::vector<std::array<double, 2>> previous_gap;
   std::vector<std::array<bool, 2>> side_entry;
+  // Per wheel, the overlap with its rail at the last step it waited beside
+  // the head (update_hand_over); infinite when it was not waiting.
+  std::vector<std::array<double, 2>> beside_overlap;
+  // Per wheel, the overlap with its rail that Bullet was handed with it and
+  // must not push out (absorb_handover_overlaps); 0 once resolved.
+  std::vector<std::array<double, 2>> handover_overlap;
   std::array<std::pair<double, double>, 2> rail_head{};  // track y range of each rail head
   std::vector<Sleeper> sleepers;
   double device_end = -1;            // sleepers past this x are counted 1, 2, ... for strikes
@@ -259,7 +271,12 @@ struct World::Impl {
   void set_wheelset_mask(int k);
   // Whether wheelset k's collision shape overlaps its rail on `side` (0
   // left) by more than a resting contact, as Bullet sees it.
-  bool overlaps_rail(int k, int side) const;
+  // Deepest penetration of wheelset k's collision shape into its rail on
+  // `side` [m] (0: none), by Bullet's contact test.
+  double rail_overlap(int k, int side) const;
+  // After the narrow phase: the contacts of a wheel handed over inside its
+  // rail count only their penetration beyond that overlap.
+  void absorb_handover_overlaps();
   // Deflection of seat i in the frame's coordinates, and its rate.
   std::pair<Vec3, Vec3> seat_deflection(const Seat& seat) const;
   // Registers a dynamic body in the scene with its parts.

@@ -5,6 +5,7 @@
 // stepSimulation(dt, 0): exactly one internal step, forces cleared after it
 // (DESIGN.md fact 4), no time dropped or interpolated.
 #include <algorithm>
+#include <cstdio>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -350,7 +351,7 @@ void World::Impl::set_wheelset_mask(int k) {
   dynamics->addRigidBody(body, group::wheelset, mask);
 }
 
-bool World::Impl::overlaps_rail(int k, int side) const {
+double World::Impl::rail_overlap(int k, int side) const {
   struct Deepest : btCollisionWorld::ContactResultCallback {
     double depth = 0;
     btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int,
@@ -362,6 +363,7 @@ bool World::Impl::overlaps_rail(int k, int side) const {
   btRigidBody* body = rigid[size_t(wheelsets[size_t(k)].index)].get();
   btVector3 lo, hi;
   body->getCollisionShape()->getAabb(body->getWorldTransform(), lo, hi);
+  double deepest = 0;
   for (const auto& obj : track_objects) {
     if (ObjectKind(obj->getUserIndex()) != ObjectKind::rail || obj->getUserIndex2() != side) continue;
     btVector3 olo, ohi;
@@ -369,10 +371,58 @@ bool World::Impl::overlaps_rail(int k, int side) const {
     if (!TestAabbAgainstAabb2(lo, hi, olo, ohi)) continue;
     Deepest result;
     dynamics->contactPairTest(body, obj.get(), result);
-    if (result.depth > 0.0005) return true;
+    deepest = std::max(deepest, result.depth);
   }
-  return false;
+  return deepest;
 }
+
+// A wheel handed to Bullet while its collision shape overlaps its rail (its
+// flange cylinder is square where the profile's flange is tapered, so the
+// two geometries disagree by millimetres at the gauge corner) would be
+// pushed out by the compliant steel contact with k d^2 / 2 of energy: 44 kJ,
+// 2.4 % of the wagon's, for 6.6 mm. Its contacts with that rail count only
+// the penetration beyond that overlap, and the overlap shrinks to whatever
+// remains, so the wheel works itself free without being thrown.
+void World::Impl::absorb_handover_overlaps() {
+  bool any = false;
+  for (const auto& w : handover_overlap) any = any || w[0] > 0 || w[1] > 0;
+  if (!any) return;
+  auto wheel_rail = [this](btPersistentManifold* m, int* k, int* side) {
+    const btCollisionObject* a = m->getBody0();
+    const btCollisionObject* b = m->getBody1();
+    if (ObjectKind(a->getUserIndex()) == ObjectKind::rail) std::swap(a, b);
+    if (ObjectKind(a->getUserIndex()) != ObjectKind::wheelset || ObjectKind(b->getUserIndex()) != ObjectKind::rail)
+      return false;
+    *k = a->getUserIndex2();
+    *side = b->getUserIndex2();
+    return handover_overlap[size_t(*k)][size_t(*side)] > 0;
+  };
+  std::vector<std::array<double, 2>> deepest(wheelsets.size(), {0.0, 0.0});
+  for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
+    btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
+    int k, side;
+    if (!wheel_rail(m, &k, &side)) continue;
+    for (int c = 0; c < m->getNumContacts(); ++c)
+      deepest[size_t(k)][size_t(side)] = std::max(deepest[size_t(k)][size_t(side)], -double(m->getContactPoint(c).getDistance()));
+  }
+  for (size_t k = 0; k < wheelsets.size(); ++k)
+    for (int side = 0; side < 2; ++side)
+      handover_overlap[k][size_t(side)] = std::min(handover_overlap[k][size_t(side)], deepest[k][size_t(side)]);
+  for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
+    btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
+    int k, side;
+    if (!wheel_rail(m, &k, &side)) continue;
+    for (int c = 0; c < m->getNumContacts(); ++c) {
+      btManifoldPoint& p = m->getContactPoint(c);
+      p.m_distance1 += btScalar(handover_overlap[size_t(k)][size_t(side)]);
+    }
+  }
+}
+
+// Largest overlap of a wheel beside its rail head with it at which Bullet
+// takes the wheel over: its push-out adds about k d^2 / 2, 250 J at 0.5 mm
+// on steel (2000 kN/mm), a hundredth of a per cent of the wagon's energy.
+constexpr double kHandOverOverlap = 0.0005;  // [m]
 
 // Largest yaw and roll (as the axle's x and z components, ~ radians) at
 // which a wheel comes back to the wheel-rail element: 3 deg, ten times what
@@ -417,13 +467,22 @@ void World::Impl::update_hand_over() {
       const bool upright = std::abs(axle.x()) < kElementMaxTilt && std::abs(axle.z()) < kElementMaxTilt;
       // A wheel beside the head but not clear of it by the margins above
       // gets no side contact from the element: Bullet's own overlap test
-      // decides when it can take it (an overlap handed to Bullet would be
-      // pushed out with its elastic energy added).
-      const bool leaves =
-          on && ((!over && (clear || !overlaps_rail(int(k), side))) || side_entry[k][size_t(side)]);
+      // decides when it can take it. Meanwhile nothing holds the wheel out
+      // of the rail, so if the overlap grows it is handed over at once (a
+      // wheel left waiting drifted 18 mm into the head). An overlap handed
+      // to Bullet is not pushed out (absorb_handover_overlaps).
+      const bool beside = on && !over && !clear;
+      const double overlap = beside ? rail_overlap(int(k), side) : 0.0;
+      double& last_overlap = beside_overlap[k][size_t(side)];
+      const bool deepening = beside && overlap > last_overlap;
+      last_overlap = beside ? overlap : INFINITY;
+      const bool leaves = on && ((!over && (clear || overlap <= kHandOverOverlap || deepening)) ||
+                                 side_entry[k][size_t(side)]);
       if (leaves) {
         changed = true;
         on = false;
+        last_overlap = INFINITY;
+        handover_overlap[k][size_t(side)] = beside ? overlap : rail_overlap(int(k), side);
         const bool first = std::none_of(events.begin(), events.end(),
                                         [](const Event& e) { return e.type == "derailment"; });
         if (first) events.push_back({t, "derailment", wheel, "first wheel off its rail", 0});
@@ -495,6 +554,7 @@ void World::Impl::process_contacts() {
 
     // Impulse on the track object over this step, and where it acted.
     Vec3 impulse = Vec3::Zero();
+    Vec3 normal_impulse = Vec3::Zero();  // the normal part alone
     Vec3 point = Vec3::Zero();
     double point_weight = 0, normal = 0;
     for (int c = 0; c < m->getNumContacts(); ++c) {
@@ -504,6 +564,7 @@ void World::Impl::process_contacts() {
                           p.m_lateralFrictionDir2 * p.m_appliedImpulseLateral2;
       // Bullet pushes body A along the normal on B: B receives -j.
       impulse += (track == b ? -1.0 : 1.0) * to_eigen(j);
+      normal_impulse += (track == b ? -1.0 : 1.0) * to_eigen(p.m_normalWorldOnB * p.m_appliedImpulse);
       normal += p.m_appliedImpulse;
       const double wgt = std::max(p.m_appliedImpulse, 1e-12);
       point += wgt * to_eigen(track == b ? p.getPositionWorldOnB() : p.getPositionWorldOnA());
@@ -552,20 +613,37 @@ void World::Impl::process_contacts() {
     } else {
       Wall& w = walls[size_t(track->getUserIndex2())];
       const double fy = std::abs(impulse.y()) / dt;
-      const int cell = std::clamp(int((point.x() - w.x0) / w.cell_length), 0,
-                                  int(w.segment_force.size()) - 1);
+      const int cell = std::clamp(int(std::upper_bound(w.cell_x.begin(), w.cell_x.end(), point.x()) -
+                                      w.cell_x.begin()) - 1,
+                                  0, int(w.segment_force.size()) - 1);
       w.segment_force[size_t(cell)] += fy;
       w.force += fy;
       auto episode = std::find_if(w.in_contact.begin(), w.in_contact.end(),
-                                  [&who](const auto& e) { return e.first == who; });
+                                  [&who](const Wall::Episode& e) { return e.part == who; });
       if (episode == w.in_contact.end()) {
         events.push_back({t, "dcp_contact", w.name,
                           (w.touched ? "contact: " : "first contact: ") + who + ", segment " + std::to_string(cell), 0});
         w.touched = true;
-        w.in_contact.push_back({who, 0});
+        w.in_contact.push_back({who, 0, -1});
+        episode = w.in_contact.end() - 1;
       } else {
-        episode->second = -1;  // touched this step (counted up to 0 below)
+        episode->quiet_steps = -1;  // touched this step (counted up to 0 below)
       }
+      // Pushed more along the track than across it or down: the part
+      // struck the wall's end (or a flare's nose) head-on. The event keeps
+      // the episode's largest longitudinal force.
+      const double fx = std::abs(impulse.x()) / dt;
+      const Vec3 n_abs = normal_impulse.cwiseAbs();
+      if (n_abs.x() > n_abs.y() && n_abs.x() > n_abs.z()) {
+        if (episode->end_strike < 0) {
+          episode->end_strike = int(events.size());
+          char at[40];
+          std::snprintf(at, sizeof at, ", x = %.2f m", point.x());
+          events.push_back({t, "dcp_end_strike", w.name, who + ", segment " + std::to_string(cell) + at, fx});
+        }
+      }
+      if (episode->end_strike >= 0)
+        events[size_t(episode->end_strike)].value = std::max(events[size_t(episode->end_strike)].value, fx);
     }
   }
   // A strike ends when the wheel leaves the sleeper; its impulse is kept
@@ -580,8 +658,8 @@ void World::Impl::process_contacts() {
     return s.strike_impulse == 0;
   });
   for (Wall& w : walls) {
-    for (auto& e : w.in_contact) ++e.second;
-    std::erase_if(w.in_contact, [&](const auto& e) { return e.second > quiet_limit; });
+    for (Wall::Episode& e : w.in_contact) ++e.quiet_steps;
+    std::erase_if(w.in_contact, [&](const Wall::Episode& e) { return e.quiet_steps > quiet_limit; });
   }
   for (Wall& w : walls) {
     for (size_t c = 0; c < w.segment_force.size(); ++c) {
@@ -652,8 +730,7 @@ std::vector<LoadCell> World::load_cells() const {
   std::vector<LoadCell> cells;
   for (const Wall& w : impl_->walls)
     for (size_t c = 0; c < w.segment_force.size(); ++c)
-      cells.push_back({w.name, int(c), w.x0 + double(c) * w.cell_length,
-                       std::min(w.x1, w.x0 + double(c + 1) * w.cell_length), w.segment_force[c],
+      cells.push_back({w.name, int(c), w.cell_x[c], w.cell_x[c + 1], w.segment_force[c],
                        w.segment_peak[c], w.segment_peak_time[c], w.segment_peak_step[c],
                        w.segment_impulse[c]});
   return cells;

@@ -142,6 +142,35 @@ TEST(Instruments, PeaksOfAFilteredConstantAreTheConstant) {
   EXPECT_NEAR(p[3].time, 1.0, 1e-9);
 }
 
+TEST(Instruments, ARunEndingInAnImpactHasNoPeakAtItsEnd) {
+  // The same pulse at 1 s, and the run stops at the crest of a second,
+  // larger one: zero-phase filtering reflects the signal about its last
+  // sample, so near the end the filtered value follows that sample (here
+  // 30 g). The peak is the first pulse's, found inside the signal.
+  std::vector<double> t(2401), a(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    t[i] = double(i) * 5e-4;
+    a[i] = 10 * kStandardGravity * std::exp(-std::pow((t[i] - 1.0) / 2e-3, 2)) +
+           30 * kStandardGravity * std::exp(-std::pow((t[i] - 1.2) / 2e-3, 2));
+  }
+  const std::vector<double> zero(t.size(), 0.0);
+  const auto p = acceleration_peaks("p", t, {&a, &zero, &zero}, default_filters(), 2000);
+  for (std::size_t f : {0u, 3u}) {
+    EXPECT_NEAR(p[f].time, 1.0, 1e-9) << p[f].filter;
+    EXPECT_LT(p[f].value, 10.0) << p[f].filter;
+  }
+  // The same with the run going on past the second pulse: it is the peak.
+  std::vector<double> t2(t.size() + 400), a2(t2.size(), 0.0);
+  for (std::size_t i = 0; i < t2.size(); ++i) t2[i] = double(i) * 5e-4;
+  std::copy(a.begin(), a.end(), a2.begin());
+  for (std::size_t i = t.size(); i < t2.size(); ++i)
+    a2[i] = 30 * kStandardGravity * std::exp(-std::pow((t2[i] - 1.2) / 2e-3, 2));
+  const std::vector<double> zero2(t2.size(), 0.0);
+  const auto q = acceleration_peaks("q", t2, {&a2, &zero2, &zero2}, default_filters(), 2000);
+  EXPECT_NEAR(q[3].time, 1.2, 1e-9);
+  EXPECT_GT(q[3].value, 10.0);
+}
+
 TEST(Instruments, RunWritesByteIdenticalInstrumentsAndMetrics) {
   const Scenario sc = test::load("bogie-27kmh-derail.yaml", {{"simulation.duration", "0.6 s"}, {"cameras", "[]"}});
   test::TempDir tmp;

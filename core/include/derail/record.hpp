@@ -81,6 +81,7 @@ class TimeSeriesRecorder {
     double facing;   // +1: the guided part must stay on its +y side, -1: on its -y side
     int side;        // the guided wheel or axle end: 0 left, 1 right
     bool axle;       // guides the axle ends (type 3), else the wheels
+    const ContainmentSpec* wall;  // its flares set the face back near the ends
   };
   void measure_clearance(const World& world, double t);
   void breach(const std::string& what, double t);

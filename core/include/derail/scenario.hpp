@@ -132,6 +132,15 @@ struct DerailmentDeviceSpec {
 //           for 2 and 3, `offset` is the distance from the track centre line
 //           to the wall's guiding (inner) face, `width` its thickness, and
 //           `side` left, right or both.
+// A flared end sets the guiding face(s) back by `offset` at the wall's end,
+// returning to the face's line over `length` (a straight taper): a wheel
+// already displaced when it reaches the wall is led onto the face instead of
+// striking the wall's end head-on.
+struct FlareSpec {
+  double length = 3.0;             // [m] along the track
+  double offset = 0.1;             // [m] set-back of the guiding face at the end
+};
+
 struct ContainmentSpec {
   int type = 1;
   std::string side = "both";
@@ -142,6 +151,18 @@ struct ContainmentSpec {
   double width = 0.8;              // [m]
   double load_cell_length = 5.0;   // [m] the wall is instrumented in segments this long
   std::optional<double> stiffness; // [N/m] contact stiffness; default materials.concrete
+  std::optional<FlareSpec> entry_flare;  // at `start`; absent: a blunt end
+  std::optional<FlareSpec> exit_flare;   // at `end`
+
+  // How far the guiding face lies back from its line at x (the flares; 0 on
+  // the straight part).
+  double face_setback(double x) const {
+    if (entry_flare && x < start + entry_flare->length)
+      return entry_flare->offset * (1 - std::max(0.0, x - start) / entry_flare->length);
+    if (exit_flare && x > end - exit_flare->length)
+      return exit_flare->offset * (1 - std::max(0.0, end - x) / exit_flare->length);
+    return 0;
+  }
 };
 
 struct TrackSpec {

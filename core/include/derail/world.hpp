@@ -63,10 +63,11 @@ struct CouplerState {
 struct Event {
   double time = 0;       // [s]
   std::string type;      // derailment, wheel_off_rail, wheel_on_rail, sleeper_strike,
-                         // sleeper_broken, dcp_contact
+                         // sleeper_broken, dcp_contact, dcp_end_strike
   std::string subject;   // wheel ("wheelset_1.left"), sleeper ("sleeper_42") or wall ("dcp_1")
   std::string detail;    // e.g. "sleeper 3 after the device", "segment 2"
-  double value = 0;      // impulse [N s] of a strike or break; 0 where meaningless
+  double value = 0;      // impulse [N s] of a strike or break; the largest longitudinal
+                         // force [N] of an end strike; 0 where meaningless
 };
 
 // Averaging time of a load cell's reported peak force [s].

@@ -1,0 +1,56 @@
+#include "seam_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <BulletCollision/CollisionDispatch/btCollisionObject.h>
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+
+namespace derail {
+
+namespace {
+
+// The joined ends, as bits of the object's third user index (Bullet's
+// default -1 means none).
+constexpr int kLowEnd = 1, kHighEnd = 2;
+
+int joined_ends(const btCollisionObject* o) { return std::max(0, o->getUserIndex3()); }
+
+// A contact point on the box `box` whose normal lies along the box's length
+// and whose point is on an end that joins the next piece.
+bool on_joined_end(const btCollisionObject* box, const btVector3& local_point, const btVector3& normal_world) {
+  const int ends = joined_ends(box);
+  const auto* shape = static_cast<const btBoxShape*>(box->getCollisionShape());
+  const btVector3 half = shape->getHalfExtentsWithMargin();
+  const btVector3 n = box->getWorldTransform().getBasis().transpose() * normal_world;
+  if (!(std::abs(n.x()) > std::abs(n.y()) && std::abs(n.x()) > std::abs(n.z()))) return false;
+  const double tolerance = 0.01;  // [m] the point lies on the end face, within the margins
+  return ((ends & kLowEnd) && local_point.x() < -half.x() + tolerance) ||
+         ((ends & kHighEnd) && local_point.x() > half.x() - tolerance);
+}
+
+}  // namespace
+
+void mark_joined_ends(btCollisionObject& box, bool low_x_end, bool high_x_end) {
+  box.setUserIndex3(joined_ends(&box) | (low_x_end ? kLowEnd : 0) | (high_x_end ? kHighEnd : 0));
+}
+
+void SeamlessDispatcher::dispatchAllCollisionPairs(btOverlappingPairCache* pairs, const btDispatcherInfo& info,
+                                                   btDispatcher* dispatcher) {
+  btCollisionDispatcher::dispatchAllCollisionPairs(pairs, info, dispatcher);
+  for (int i = 0; i < getNumManifolds(); ++i) {
+    btPersistentManifold* m = getManifoldByIndexInternal(i);
+    const bool box0 = joined_ends(m->getBody0()) != 0, box1 = joined_ends(m->getBody1()) != 0;
+    if (!box0 && !box1) continue;
+    for (int c = m->getNumContacts() - 1; c >= 0; --c) {
+      const btManifoldPoint& p = m->getContactPoint(c);
+      if ((box0 && on_joined_end(m->getBody0(), p.m_localPointA, p.m_normalWorldOnB)) ||
+          (box1 && on_joined_end(m->getBody1(), p.m_localPointB, p.m_normalWorldOnB)))
+        m->removeContactPoint(c);
+    }
+  }
+  if (after_narrow_phase) after_narrow_phase();
+}
+
+}  // namespace derail

@@ -1,0 +1,35 @@
+// Joints between the boxes of one track run. The long track objects (slab,
+// rail webs and feet, side barriers, DCP walls) are chains of boxes laid end
+// to end (world_build.cpp add_track_run). A body pressed into one box's face
+// near a joint, by more than its distance to the joint, also overlaps the
+// next box through that box's end face, and Bullet's contact there pushes it
+// along the track: a wheel pressed into a DCP wall was thrown back by 1 MN at
+// a joint of two load cells. There is no end face inside a continuous run,
+// so the dispatcher below drops such contact points after the narrow phase;
+// the face of the box the body is pressed into carries it. It then calls
+// `after_narrow_phase`, where the world adjusts the contacts of wheels just
+// handed over to Bullet (world_step.cpp), before the solver sees them.
+#pragma once
+
+#include <functional>
+
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+
+class btCollisionObject;
+
+namespace derail {
+
+// Marks ends of a box that continue into the next piece of its run (adds
+// to those marked before).
+void mark_joined_ends(btCollisionObject& box, bool low_x_end, bool high_x_end);
+
+class SeamlessDispatcher : public btCollisionDispatcher {
+ public:
+  using btCollisionDispatcher::btCollisionDispatcher;
+  void dispatchAllCollisionPairs(btOverlappingPairCache* pairs, const btDispatcherInfo& info,
+                                 btDispatcher* dispatcher) override;
+
+  std::function<void()> after_narrow_phase;
+};
+
+}  // namespace derail
