@@ -204,7 +204,11 @@ void TimeSeriesRecorder::measure_clearance(const World& world, double t) {
         // wheel's outer face must stay right of it (-y side).
         const double face = f.y - f.facing * f.wall->face_setback(s.position.x());
         const double gap = f.facing > 0 ? lo - face : face - hi;
-        if (gap < -c.width) breach(c.wall + ": " + world.bodies()[size_t(id.index)].name + " crossed it", t);
+        // Past the wall's middle the part is on top of it, no longer guided
+        // by the face; past its far face it has crossed it.
+        const std::string& part = world.bodies()[size_t(id.index)].name;
+        if (gap < -c.width / 2) breach(c.wall + ": " + part + " rode onto it", t);
+        if (gap < -c.width) breach(c.wall + ": " + part + " crossed it", t);
         if (!c.seen || gap < c.min) {
           c.min = gap, c.time = t, c.seen = true;
           c.part = world.bodies()[size_t(id.index)].name + (side == 0 ? ".left" : ".right") +

@@ -66,6 +66,25 @@ TEST(DcpEnds, BluntEndStartingPastTheDeviceIsStruckAndAFlareLeadsTheWheelsIn) {
   EXPECT_TRUE(flared.contained);
 }
 
+TEST(DcpEnds, AWheelOnTopOfTheWallIsNotContained) {
+  // A wall whose top is 0.12 m below the rail top is lower than a dropped
+  // wheel's flange reaches: the leading wheelset climbs onto it at ~0.43 s
+  // and is on top of it, not beside it, well before any wheel crosses its
+  // far face (first at ~1.4 s). On top of the wall it is no longer guided.
+  const Scenario sc = test::load("wagon-52kmh-dcp1.yaml", {{"simulation.duration", "0.8 s"},
+                                                          {"containment[0].height", "-0.12 m"},
+                                                          {"cameras", "[]"}});
+  test::TempDir tmp;
+  RunOptions o;
+  o.out_dir = (tmp.path() / "run").string();
+  const RunResult r = run_scenario(sc, o);
+  ASSERT_EQ(r.status, "completed") << r.message;
+  ASSERT_FALSE(r.maxima.breaches.empty());
+  EXPECT_EQ(r.maxima.breaches.front().rfind("dcp_1: wheelset_1 rode onto it", 0), 0u) << r.maxima.breaches.front();
+  for (const std::string& b : r.maxima.breaches) EXPECT_EQ(b.find("crossed"), std::string::npos) << b;
+  EXPECT_FALSE(r.maxima.contained());
+}
+
 TEST(DcpEnds, FlareFacesRunFromTheSetBackTipToTheWallsLine) {
   // Type 1, 0.8 m wide on the centre line: the left face at +0.4 m, set back
   // to 0.25 m at the tip (x = 30 m) and back on its line at the joint (33 m);
