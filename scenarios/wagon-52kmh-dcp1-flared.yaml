@@ -93,7 +93,9 @@ derailment_device:
 # back by 350 mm at the tip (the wall 0.1 m thick there) and returns them
 # over 3 m (a 1:8.6 taper): the wheel meets the sloping face instead of the
 # end. Assumption: flare shape; real DCP entries are tapered in plan
-# and often ramped in height, which is not modelled.
+# and often ramped in height, which is not modelled. This run is contained;
+# with the device placed at random within one sleeper spacing the same wall
+# holds the wagon in 4 of 6 runs (sweeps/dcp1-entry.yaml).
 containment:
   - type: 1
     offset: 0 m

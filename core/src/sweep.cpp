@@ -437,7 +437,9 @@ double parse_double(const std::string& s, const std::string& where) {
 }
 
 // The value at an override key path in a resolved scenario: its SI number
-// ("14.4 m/s" -> "14.4"), or the text of a non-numeric scalar.
+// ("14.4 m/s" -> "14.4"), the text of a non-numeric scalar, a mapping or
+// sequence in YAML flow style ("{length: 3 m, offset: 0.35 m}"), or "" when
+// the key is absent.
 std::string resolved_value(const YAML::Node& root, const std::string& key_path) {
   // (Node::reset rebinds; yaml-cpp's operator= would overwrite the node.)
   YAML::Node n;
@@ -459,7 +461,15 @@ std::string resolved_value(const YAML::Node& root, const std::string& key_path) 
       i = end == std::string::npos ? key_path.size() : end;
     }
   }
-  if (!n || !n.IsScalar()) return "";
+  if (!n) return "";
+  if (n.IsMap() || n.IsSequence()) {
+    YAML::Emitter e;
+    e.SetMapFormat(YAML::Flow);
+    e.SetSeqFormat(YAML::Flow);
+    e << n;
+    return e.c_str();
+  }
+  if (!n.IsScalar()) return "";
   const std::string s = n.Scalar();
   const std::string first = s.substr(0, s.find(' '));
   double v = 0;

@@ -347,6 +347,14 @@ TEST(Sweep, ShippedSweepsPrepare) {
   EXPECT_EQ(p.plan.cases[12].weight, 0.4);
   EXPECT_EQ(p.plan.envelopes, (std::vector<std::string>{"wheelset_1.y", "wheelset_2.y", "dcp_1.force"}));
   EXPECT_EQ(prepare_sweep(load_sweep(std::string(DERAIL_TEST_DATA) + "/sweeps/tiny.yaml")).plan.cases.size(), 4u);
+  // A mapping-valued parameter (a wall's entry flare, or none) is told apart
+  // in the plan and cases.csv by its resolved text.
+  const PreparedSweep e = prepare_sweep(load_sweep(kScenarios + "/sweeps/dcp1-entry.yaml"));
+  ASSERT_EQ(e.plan.cases.size(), 60u);  // 5 starts x 2 ends x 6 device positions
+  EXPECT_EQ(e.plan.cases[0].values[1], "");
+  EXPECT_EQ(e.plan.cases[6].values[1], "{length: 3 m, offset: 0.35 m}");
+  EXPECT_EQ(e.plan.cases[6].values[2], e.plan.cases[0].values[2]);  // the same draws per grid point
+  EXPECT_NE(e.plan.cases[6].scenario_hash, e.plan.cases[0].scenario_hash);
 }
 
 TEST(Sweep, CaseDirectoriesAndShards) {
