@@ -1379,8 +1379,10 @@ void validate_derailment(const Scenario& s, const Validator& v, double vehicle_f
     if (c.stiffness) v.positive(p + ".stiffness", *c.stiffness, dim::stiffness);
     // Flares: within the wall, and the wall at least 0.1 m thick at its tip
     // (a type 1 wall is set back on both faces).
-    const double flared = (c.entry_flare ? c.entry_flare->length : 0.0) + (c.exit_flare ? c.exit_flare->length : 0.0);
-    for (const auto& [key, flare] : {std::pair{".entry_flare", &c.entry_flare}, std::pair{".exit_flare", &c.exit_flare}}) {
+    const double flared =
+        (c.entry_flare ? c.entry_flare->length : 0.0) + (c.exit_flare ? c.exit_flare->length : 0.0);
+    for (const auto& [key, flare] :
+         {std::pair{".entry_flare", &c.entry_flare}, std::pair{".exit_flare", &c.exit_flare}}) {
       if (!*flare) continue;
       const FlareSpec& f = **flare;
       v.positive(p + key + ".length", f.length, length);

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include <BulletCollision/CollisionDispatch/btCollisionObject.h>
-#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCollisionShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 
 namespace derail {
@@ -17,23 +17,26 @@ constexpr int kLowEnd = 1, kHighEnd = 2;
 
 int joined_ends(const btCollisionObject* o) { return std::max(0, o->getUserIndex3()); }
 
-// A contact point on the box `box` whose normal lies along the box's length
-// and whose point is on an end that joins the next piece.
-bool on_joined_end(const btCollisionObject* box, const btVector3& local_point, const btVector3& normal_world) {
-  const int ends = joined_ends(box);
-  const auto* shape = static_cast<const btBoxShape*>(box->getCollisionShape());
-  const btVector3 half = shape->getHalfExtentsWithMargin();
-  const btVector3 n = box->getWorldTransform().getBasis().transpose() * normal_world;
+// A contact point on the piece `piece` (a box or a rail head's hull, laid
+// along its local x) whose normal lies along the piece's length and whose
+// point is on an end that joins the next piece.
+bool on_joined_end(const btCollisionObject* piece, const btVector3& local_point, const btVector3& normal_world) {
+  const int ends = joined_ends(piece);
+  btTransform identity;
+  identity.setIdentity();
+  btVector3 lo, hi;  // the piece's own bounds, margin included
+  piece->getCollisionShape()->getAabb(identity, lo, hi);
+  const btVector3 n = piece->getWorldTransform().getBasis().transpose() * normal_world;
   if (!(std::abs(n.x()) > std::abs(n.y()) && std::abs(n.x()) > std::abs(n.z()))) return false;
   const double tolerance = 0.01;  // [m] the point lies on the end face, within the margins
-  return ((ends & kLowEnd) && local_point.x() < -half.x() + tolerance) ||
-         ((ends & kHighEnd) && local_point.x() > half.x() - tolerance);
+  return ((ends & kLowEnd) && local_point.x() < lo.x() + tolerance) ||
+         ((ends & kHighEnd) && local_point.x() > hi.x() - tolerance);
 }
 
 }  // namespace
 
-void mark_joined_ends(btCollisionObject& box, bool low_x_end, bool high_x_end) {
-  box.setUserIndex3(joined_ends(&box) | (low_x_end ? kLowEnd : 0) | (high_x_end ? kHighEnd : 0));
+void mark_joined_ends(btCollisionObject& piece, bool low_x_end, bool high_x_end) {
+  piece.setUserIndex3(joined_ends(&piece) | (low_x_end ? kLowEnd : 0) | (high_x_end ? kHighEnd : 0));
 }
 
 void SeamlessDispatcher::dispatchAllCollisionPairs(btOverlappingPairCache* pairs, const btDispatcherInfo& info,

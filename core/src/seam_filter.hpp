@@ -1,6 +1,6 @@
-// Joints between the boxes of one track run. The long track objects (slab,
-// rail webs and feet, side barriers, DCP walls) are chains of boxes laid end
-// to end (world_build.cpp add_track_run). A body pressed into one box's face
+// Joints between the pieces of one track run. The long track objects (slab,
+// rail heads, webs and feet, side barriers, DCP walls) are chains of boxes
+// (or, for the rail heads, convex hulls) laid end to end (world_build.cpp). A body pressed into one box's face
 // near a joint, by more than its distance to the joint, also overlaps the
 // next box through that box's end face, and Bullet's contact there pushes it
 // along the track: a wheel pressed into a DCP wall was thrown back by 1 MN at
@@ -19,9 +19,9 @@ class btCollisionObject;
 
 namespace derail {
 
-// Marks ends of a box that continue into the next piece of its run (adds
+// Marks ends of a piece (along its local x) that continue into the next piece of its run (adds
 // to those marked before).
-void mark_joined_ends(btCollisionObject& box, bool low_x_end, bool high_x_end);
+void mark_joined_ends(btCollisionObject& piece, bool low_x_end, bool high_x_end);
 
 class SeamlessDispatcher : public btCollisionDispatcher {
  public:

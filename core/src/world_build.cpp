@@ -222,6 +222,7 @@ void World::Impl::add_rail_head(const std::string& name, double side, int grp, i
     obj->setContactStiffnessAndDamping(steel.stiffness, steel.damping);
     obj->setUserIndex(int(ObjectKind::rail));
     obj->setUserIndex2(index);
+    mark_joined_ends(*obj, i > 0, i < segments - 1);
     add_track_object(std::move(obj), grp);
   }
   SceneObject o;
@@ -399,15 +400,17 @@ void World::Impl::build_containment() {
     // The straight part between the flares, in cells of load_cell_length.
     const double x0 = c.start + (c.entry_flare ? c.entry_flare->length : 0.0);
     const double x1 = c.end - (c.exit_flare ? c.exit_flare->length : 0.0);
-    const int straight_cells = x1 > x0 ? std::max(1, int(std::ceil((x1 - x0) / c.load_cell_length - 1e-9))) : 0;
+    const int straight_cells =
+        x1 > x0 ? std::max(1, int(std::ceil((x1 - x0) / c.load_cell_length - 1e-9))) : 0;
     for (const auto& [wall_name, y] : faces) {
       Wall w;
       w.spec = int(i);
       w.name = wall_name;
       w.x0 = c.start;
       w.x1 = c.end;
-      if (c.entry_flare) w.cell_x.push_back(c.start);
-      for (int k = 0; k <= straight_cells; ++k) w.cell_x.push_back(x0 + (x1 - x0) * k / straight_cells);
+      w.cell_x = {c.start};
+      if (c.entry_flare) w.cell_x.push_back(x0);
+      for (int k = 1; k <= straight_cells; ++k) w.cell_x.push_back(x0 + (x1 - x0) * k / straight_cells);
       if (c.exit_flare) w.cell_x.push_back(c.end);
       const size_t cells = w.cell_x.size() - 1;
       w.segment_force.assign(cells, 0.0);
@@ -456,8 +459,10 @@ void World::Impl::build_containment() {
                                    (c.type == 1 ? (n > 0 ? ".left" : ".right") : "");
           const int obj = add_track_box(part, "dcp", {std::hypot(f.length, f.offset) / 2, thick / 2, h / 2},
                                         centre, group::dcp, ObjectKind::dcp, index, q);
-          // Its end at the joint continues into the straight part.
-          mark_joined_ends(*track_objects[size_t(obj)], !at_start && straight_cells > 0, at_start && straight_cells > 0);
+          // Its end at the joint continues into the straight part (or into
+          // the other flare, when the two make up the whole wall).
+          const bool joined = straight_cells > 0 || (at_start ? c.exit_flare : c.entry_flare).has_value();
+          mark_joined_ends(*track_objects[size_t(obj)], !at_start && joined, at_start && joined);
           objects.push_back(obj);
         }
       }

@@ -5,10 +5,10 @@
 // stepSimulation(dt, 0): exactly one internal step, forces cleared after it
 // (DESIGN.md fact 4), no time dropped or interpolated.
 #include <algorithm>
-#include <cstdio>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "world_impl.hpp"
@@ -391,7 +391,8 @@ void World::Impl::absorb_handover_overlaps() {
     const btCollisionObject* a = m->getBody0();
     const btCollisionObject* b = m->getBody1();
     if (ObjectKind(a->getUserIndex()) == ObjectKind::rail) std::swap(a, b);
-    if (ObjectKind(a->getUserIndex()) != ObjectKind::wheelset || ObjectKind(b->getUserIndex()) != ObjectKind::rail)
+    if (ObjectKind(a->getUserIndex()) != ObjectKind::wheelset ||
+        ObjectKind(b->getUserIndex()) != ObjectKind::rail)
       return false;
     *k = a->getUserIndex2();
     *side = b->getUserIndex2();
@@ -402,8 +403,8 @@ void World::Impl::absorb_handover_overlaps() {
     btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
     int k, side;
     if (!wheel_rail(m, &k, &side)) continue;
-    for (int c = 0; c < m->getNumContacts(); ++c)
-      deepest[size_t(k)][size_t(side)] = std::max(deepest[size_t(k)][size_t(side)], -double(m->getContactPoint(c).getDistance()));
+    double& d = deepest[size_t(k)][size_t(side)];
+    for (int c = 0; c < m->getNumContacts(); ++c) d = std::max(d, -double(m->getContactPoint(c).getDistance()));
   }
   for (size_t k = 0; k < wheelsets.size(); ++k)
     for (int side = 0; side < 2; ++side)
@@ -419,9 +420,9 @@ void World::Impl::absorb_handover_overlaps() {
   }
 }
 
-// Largest overlap of a wheel beside its rail head with it at which Bullet
-// takes the wheel over: its push-out adds about k d^2 / 2, 250 J at 0.5 mm
-// on steel (2000 kN/mm), a hundredth of a per cent of the wagon's energy.
+// Overlap with its rail up to which a wheel beside the head is handed to
+// Bullet at once; deeper, it waits while the overlap does not grow. What
+// overlap it is handed with is absorbed, not pushed out.
 constexpr double kHandOverOverlap = 0.0005;  // [m]
 
 // Largest yaw and roll (as the axle's x and z components, ~ radians) at

@@ -125,6 +125,17 @@ TEST(DcpEnds, FlareFacesRunFromTheSetBackTipToTheWallsLine) {
   for (const LoadCell& cell : w.load_cells()) ++cells, covered += cell.x1 - cell.x0;
   EXPECT_EQ(cells, 1 + 12 + 1);  // 60 m straight in 5 m cells
   EXPECT_NEAR(covered, 65.0, 1e-9);
+
+  // Flares that make up the whole wall: two cells, nothing straight.
+  const Scenario all = test::load("wagon-52kmh-dcp1.yaml",
+                                  {{"containment[0].start", "30 m"}, {"containment[0].end", "36 m"},
+                                   {"containment[0].entry_flare", "{length: 3 m, offset: 150 mm}"},
+                                   {"containment[0].exit_flare", "{length: 3 m, offset: 150 mm}"}});
+  const std::vector<LoadCell> two = World(all).load_cells();
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_DOUBLE_EQ(two[0].x0, 30.0);
+  EXPECT_DOUBLE_EQ(two[0].x1, 33.0);
+  EXPECT_DOUBLE_EQ(two[1].x1, 36.0);
 }
 
 }  // namespace
