@@ -83,7 +83,7 @@ derailment_device:
 
 # DCP (assumptions: the study gives no drawings). The wall runs through the
 # derailment site, from 10 m (behind the wagon) to 95 m: a wall's end is a
-# blunt concrete face (no flared entry is modelled) and a wheel meeting it
+# blunt concrete face (here unflared: see wagon-52kmh-dcp1-flared) and a wheel meeting it
 # head-on is thrown. Its height is chosen so that the running wagon clears
 # it (validation checks this) and a derailed wheel cannot ride over it.
 # Type 1: a 0.8 m wide wall on the track centre line, 0.20 m above the rail
