@@ -126,6 +126,29 @@ TEST(DcpEnds, FlareFacesRunFromTheSetBackTipToTheWallsLine) {
   EXPECT_EQ(cells, 1 + 12 + 1);  // 60 m straight in 5 m cells
   EXPECT_NEAR(covered, 65.0, 1e-9);
 
+  // Outside walls (type 2, inner faces at +-1.15 m, 0.15 m thick): each
+  // inner face set back outwards, to 1.2 m at the tip.
+  const Scenario outside = test::load("wagon-52kmh-dcp2.yaml",
+                                      {{"containment[0].start", "30 m"},
+                                       {"containment[0].entry_flare", "{length: 3 m, offset: 50 mm}"}});
+  const ContainmentSpec& c2 = outside.containment.front();
+  int outside_found = 0;
+  const World outside_world(outside);
+  for (const SceneObject& o : outside_world.scene().objects) {
+    if (o.name != "dcp_1.left.entry_flare" && o.name != "dcp_1.right.entry_flare") continue;
+    ++outside_found;
+    const double side = o.name == "dcp_1.left.entry_flare" ? 1.0 : -1.0;
+    const double n = -side;  // the inner face looks towards the track
+    const Eigen::Matrix3d r = o.pose.orientation.toRotationMatrix();
+    const Eigen::Vector3d half = o.parts[0].half_extents;
+    EXPECT_NEAR(2 * half.y(), 0.15 - 0.05, 1e-12) << o.name;  // its back inside the wall's outer line
+    for (double along : {-1.0, 1.0}) {
+      const Eigen::Vector3d p = o.pose.position + r * Eigen::Vector3d(along * half.x(), n * half.y(), 0);
+      EXPECT_NEAR(p.y(), side * (1.15 + c2.face_setback(p.x())), 1e-9) << o.name << " at x = " << p.x();
+    }
+  }
+  EXPECT_EQ(outside_found, 2);
+
   // Flares that make up the whole wall: two cells, nothing straight.
   const Scenario all = test::load("wagon-52kmh-dcp1.yaml",
                                   {{"containment[0].start", "30 m"}, {"containment[0].end", "36 m"},
