@@ -406,8 +406,6 @@ void World::Impl::build_containment() {
       Wall w;
       w.spec = int(i);
       w.name = wall_name;
-      w.x0 = c.start;
-      w.x1 = c.end;
       w.cell_x = {c.start};
       if (c.entry_flare) w.cell_x.push_back(x0);
       for (int k = 1; k <= straight_cells; ++k) w.cell_x.push_back(x0 + (x1 - x0) * k / straight_cells);

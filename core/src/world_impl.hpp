@@ -74,8 +74,7 @@ struct Sleeper {
 struct Wall {
   int spec = 0;                // index into scenario.containment
   std::string name;            // "dcp_1", "dcp_2.left"
-  double x0 = 0, x1 = 0;
-  std::vector<double> cell_x;  // load cell boundaries, x0 ... x1 (a flare is one cell)
+  std::vector<double> cell_x;  // load cell boundaries, start ... end (a flare is one cell)
   std::vector<double> segment_force;    // this step, lateral |Fy| per load cell [N]
   // The peak load is that of the force averaged over the last 1 ms (a load
   // cell's bandwidth): a single step's contact force depends on the step.
