@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include "derail/json.hpp"
@@ -52,6 +53,33 @@ class Progress {
   double duration_;
   double last_ = 0;
   bool shown_ = false;
+};
+
+// Forwards the pose log to the renderer and keeps the time it takes, so
+// that the run's wall time and real-time factor are the simulation's own.
+class TimedObserver final : public PoseObserver {
+ public:
+  explicit TimedObserver(PoseObserver* inner) : inner_(inner) {}
+  void begin(const PoseLogInfo& info, const SceneDescription& scene) override {
+    timed([&] { inner_->begin(info, scene); });
+  }
+  void sample(const PoseSample& sample) override {
+    timed([&] { inner_->sample(sample); });
+  }
+  void end() override {
+    timed([&] { inner_->end(); });
+  }
+  double seconds() const { return seconds_; }
+
+ private:
+  template <class F>
+  void timed(F&& f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  PoseObserver* inner_;
+  double seconds_ = 0;
 };
 
 std::string signal_name(int sig) {
@@ -160,7 +188,9 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& o) {
   if (!in_csv) throw std::runtime_error("cannot write " + in_tmp.string());
   InstrumentRecorder instruments(sc, world, &in_csv);
   // The pose log for the renderer, at the cameras' frame rate in whole steps.
-  PoseLogWriter poses(dir, world.scene(), pose_log_info(sc), o.pose_observer);
+  std::optional<TimedObserver> renderer;
+  if (o.pose_observer != nullptr) renderer.emplace(o.pose_observer);
+  PoseLogWriter poses(dir, world.scene(), pose_log_info(sc), renderer ? &*renderer : nullptr);
   const long pose_every = pose_log_every(sc);
 
   // The output rate is honoured as a whole number of steps per row.
@@ -198,7 +228,9 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& o) {
     r.status = "unstable";
     r.message = e.what();
   }
-  r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.render_wall_time = renderer ? renderer->seconds() : 0;
+  r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() -
+                r.render_wall_time;
   r.steps = world.step_count();
   r.simulated_time = world.time();
   r.real_time_factor = r.wall_time > 0 ? r.simulated_time / r.wall_time : 0;
@@ -220,6 +252,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& o) {
   write_whole_file(dir / "metrics.csv", metrics_csv(r.instrument_metrics));
   r.files.push_back("metrics.csv");
   poses.finish(world);
+  if (renderer) r.render_wall_time = renderer->seconds();  // with the renderer's end()
   r.files.push_back("scene.json");
   r.files.push_back("poses.bin");
   write_whole_file(dir / "events.csv", events_csv(r.events));
@@ -251,6 +284,7 @@ std::string summary_json(const Scenario& sc, const RunResult& r) {
   j.value("steps", r.steps).value("time_step", sc.simulation.time_step);
   j.value("simulated_time", r.simulated_time);
   j.value("wall_time", r.wall_time).value("real_time_factor", r.real_time_factor);
+  j.value("render_wall_time", r.render_wall_time);
   j.begin_object("vehicle");
   j.value("weight", r.vehicle_weight).value("static_wheel_load", r.static_wheel_load);
   j.value("initial_speed", r.maxima.initial_speed).value("final_speed", r.maxima.final_speed);
@@ -355,7 +389,9 @@ void print_summary(std::ostream& out, const Scenario& sc, const RunResult& r) {
   out << std::fixed << std::setprecision(3);
   out << "  simulated " << r.simulated_time << " s in " << r.steps << " steps of "
       << sc.simulation.time_step * 1e3 << " ms, wall " << r.wall_time << " s ("
-      << std::setprecision(1) << r.real_time_factor << "x real time)\n";
+      << std::setprecision(1) << r.real_time_factor << "x real time)";
+  if (r.render_wall_time > 0) out << std::setprecision(1) << ", rendering " << r.render_wall_time << " s";
+  out << "\n";
   out << std::setprecision(2) << "  speed " << m.initial_speed * 3.6 << " -> " << m.final_speed * 3.6
       << " km/h (min " << m.min_speed * 3.6 << "), weight " << r.vehicle_weight / 1e3
       << " kN, static wheel load " << r.static_wheel_load / 1e3 << " kN\n";

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Command-line behaviour of `derail`: exit codes, error format, nothing
-# written on bad input, no overwrite without --force.
+# written on bad input, no overwrite without --force, progress on a terminal.
 #   usage: test_cli.sh DERAIL_BINARY SOURCE_DIR
 set -u
 derail=$1
@@ -55,6 +55,18 @@ check "existing outputs untouched" cmp -s "$tmp/before.csv" "$tmp/run/timeseries
 check "--force exits 0" test $? -eq 0
 check "--force replaced the run" test "$(wc -l < "$tmp/run/timeseries.csv")" -eq 52
 check "--force keeps the user's other files" test -f "$tmp/run/notes.txt"
+
+# Progress: a line on a terminal for a run of more than a second of wall
+# time (here the frames make it one), none when stderr is not a terminal.
+# `script` (util-linux, essential in Debian) gives the run a terminal.
+long=(run "$scenario" --set "simulation.duration=1.2 s" --force)
+script -qec "$(printf '%q ' "$derail" "${long[@]}" --out "$tmp/tty")" /dev/null > "$tmp/tty.txt"
+check "run on a terminal exits 0" test $? -eq 0
+check "progress line on a terminal" grep -q "x real time  ETA" "$tmp/tty.txt"
+check "summary after the progress line" grep -q "max wheel normal force" "$tmp/tty.txt"
+"$derail" "${long[@]}" --out "$tmp/notty" > /dev/null 2> "$tmp/notty.err"
+check "no progress without a terminal" bash -c "! grep -q ETA '$tmp/notty.err'"
+check "no terminal, same outputs" cmp -s "$tmp/tty/timeseries.csv" "$tmp/notty/timeseries.csv"
 
 # Usage errors.
 "$derail" frobnicate 2> /dev/null

@@ -4,6 +4,7 @@
 // of frame outputs.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -210,6 +211,36 @@ TEST(PoseLog, WrittenByARun) {
   const double dx = log.samples.back().poses[ws].position[0] - log.samples.front().poses[ws].position[0];
   EXPECT_NEAR(dx, sc.vehicle.speed * 0.051, 0.01);
   EXPECT_NEAR(log.samples.back().speed, sc.vehicle.speed, 0.05);
+}
+
+// A slow renderer (here 5 ms a frame) is timed apart: the run's wall time
+// and real-time factor are the simulation's alone.
+struct SlowObserver : Recorder {
+  void sample(const PoseSample& s) override {
+    Recorder::sample(s);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(5);
+    while (std::chrono::steady_clock::now() < until) {
+    }
+  }
+};
+
+TEST(PoseLog, TheRenderersTimeIsKeptOutOfTheRunsWallTime) {
+  test::TempDir tmp;
+  const Scenario sc = test::load("bogie-27kmh-straight.yaml", {{"simulation.duration", "0.1 s"}});
+  RunOptions o;
+  o.out_dir = (tmp.path() / "run").string();
+  SlowObserver slow;
+  o.pose_observer = &slow;
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunResult r = run_scenario(sc, o);
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(slow.samples.size(), 51u);
+  const double rendering = 51 * 5e-3;
+  EXPECT_GE(r.render_wall_time, rendering);
+  EXPECT_LT(r.wall_time, total - rendering);
+  EXPECT_DOUBLE_EQ(r.real_time_factor, r.simulated_time / r.wall_time);
+  const std::string summary = test::read_file(tmp.path() / "run" / "summary.json");
+  EXPECT_NE(summary.find("\"render_wall_time\": "), std::string::npos);
 }
 
 TEST(FrameOutputs, RemovesOnlyTheRenderersFiles) {

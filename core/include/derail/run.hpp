@@ -38,8 +38,9 @@ struct RunResult {
   std::string message;    // why a run stopped early
   long steps = 0;
   double simulated_time = 0;  // [s]
-  double wall_time = 0;       // [s] stepping and recording
-  double real_time_factor = 0;
+  double wall_time = 0;         // [s] building the world, stepping and recording
+  double real_time_factor = 0;  // simulated_time / wall_time
+  double render_wall_time = 0;  // [s] the pose observer's (renderer's) share, not in wall_time
   double vehicle_weight = 0;     // [N]
   double static_wheel_load = 0;  // [N]
   RunMaxima maxima;
