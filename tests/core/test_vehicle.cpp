@@ -5,6 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
 
 #include "derail/wheel_rail.hpp"
 #include "derail/world.hpp"
@@ -19,6 +23,15 @@ constexpr double kgf = g;  // [N]
 void run_for(World& w, double seconds) {
   const long n = std::lround(seconds / w.time_step());
   for (long i = 0; i < n; ++i) w.step();
+}
+
+// The measured figure beside each assertion, for the test log (closing
+// notes and docs quote these).
+void report(const std::string& what) { std::cout << "[ measured ] " << what << "\n"; }
+std::string num(double v) {
+  std::ostringstream o;
+  o << std::setprecision(3) << v;
+  return o.str();
 }
 
 double total_vertical_wheel_force(const World& w) {
@@ -45,7 +58,13 @@ TEST(VehicleStatic, WagonWheelForcesCarryTheWeight) {
       for (int s = 0; s < 2; ++s) mean[2 * k + s] += w.wheel_contacts()[k].wheel[size_t(s)].vertical_force / double(n);
   }
   EXPECT_NEAR(total, weight, 0.005 * weight);
-  for (int i = 0; i < wheels; ++i) EXPECT_NEAR(mean[size_t(i)], weight / 8, 0.02 * weight / 8) << "wheel " << i;
+  double worst = 0;
+  for (int i = 0; i < wheels; ++i) {
+    EXPECT_NEAR(mean[size_t(i)], weight / 8, 0.02 * weight / 8) << "wheel " << i;
+    worst = std::max(worst, std::abs(mean[size_t(i)] / (weight / 8) - 1));
+  }
+  report("wagon: wheel forces sum to " + num(100 * (total / weight - 1)) +
+         " % of the weight; worst wheel " + num(100 * worst) + " % off its share");
 }
 
 TEST(VehicleStatic, LoneBogieWheelForcesCarryItsWeight) {
@@ -73,8 +92,13 @@ void expect_seat_deflections(double body_mass_kg) {
   // Half the body and one frame (Table 6: 1961 kg) on four seats per bogie.
   const double seat_kgf = (body_mass_kg / 2 + 1961) / 4;
   const double expected = hand_deflection_mm(seat_kgf) / 1e3;
-  for (const SeatState& s : w.seats())
+  double worst = 0;
+  for (const SeatState& s : w.seats()) {
     EXPECT_NEAR(s.compression, expected, 0.01 * expected) << s.name;
+    worst = std::max(worst, std::abs(s.compression / expected - 1));
+  }
+  report("body " + std::to_string(std::lround(body_mass_kg)) + " kg: seat deflection by hand " +
+         num(expected * 1e3) + " mm, worst seat " + num(100 * worst) + " % off");
 }
 
 TEST(VehicleStatic, PrimaryDeflectionOuterCoilOnly) { expect_seat_deflections(5000); }
@@ -108,6 +132,9 @@ void expect_steady_running(const std::string& file, double duration) {
     }
   }
   for (size_t k = 0; k < ws.size(); ++k) {
+    report(file + ": wheelset " + std::to_string(k + 1) + " vertical p-p " +
+           num((zmax[k] - zmin[k]) * 1e3) + " mm, max |y| " + num(ymax[k] * 1e3) +
+           " mm, last second " + num(ylast[k] * 1e3) + " mm");
     SCOPED_TRACE("wheelset " + std::to_string(k + 1));
     EXPECT_LT(zmax[k] - zmin[k], 0.06e-3) << "vertical peak-to-peak (study's fine-mesh criterion)";
     EXPECT_LT(ymax[k], 2e-3) << "lateral drift";
@@ -120,6 +147,8 @@ void expect_steady_running(const std::string& file, double duration) {
     mv += w.bodies()[i].mass * w.state({int(i)}).velocity.x();
     m += w.bodies()[i].mass;
   }
+  report(file + ": mean speed after " + num(duration) + " s is " +
+         num(100 * (mv / m / sc.vehicle.speed - 1)) + " % off the start's");
   EXPECT_NEAR(mv / m, sc.vehicle.speed, 1e-4 * sc.vehicle.speed);
 }
 
@@ -170,6 +199,9 @@ TEST(VehicleFlange, LateralImpactMeetsTheFlange) {
   // plus the small lateral share of the normal force on the coned tread.
   EXPECT_LT(ratio_before, 0.3 + 0.15);
   // On the flange it is an order of magnitude larger.
+  report("flange reached at y = " + num(y_contact * 1e3) + " mm (clearance " +
+         num(clearance * 1e3) + " mm); lateral force " + num(before / 1e3) +
+         " kN before, " + num(after / 1e3) + " kN on the flange");
   EXPECT_GT(after, 5 * before);
 }
 
@@ -197,6 +229,9 @@ TEST(VehicleFlange, QuasiStaticPushRisesSteeplyPastTheClearance) {
   const double soft = f_engage / y_engage;
   // ... past it, the rest of the load hardly moved it.
   const double stiff = (f_max - f_engage) / std::max(y_end - y_engage, 1e-9);
+  report("quasi-static push: flange at " + num(f_engage / 1e3) + " kN, y = " +
+         num(y_engage * 1e3) + " mm; lateral stiffness " + num(soft / 1e6) +
+         " MN/m before, " + num(stiff / 1e6) + " MN/m after");
   EXPECT_GT(stiff, 10 * soft) << "soft " << soft << " N/m, stiff " << stiff << " N/m";
 }
 
