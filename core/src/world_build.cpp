@@ -638,7 +638,7 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   side_entry.assign(wheelsets.size(), {false, false});
   beside_overlap.assign(wheelsets.size(), {INFINITY, INFINITY});
   handover_overlap.assign(wheelsets.size(), {0.0, 0.0});
-  external_forces.assign(rigid.size(), Vec3::Zero());
+  external_forces.assign(rigid.size(), {});
   read_states(true);
 }
 
@@ -669,8 +669,8 @@ std::vector<BodyId> World::bodies_with_role(BodyRole role) const {
   return {};
 }
 const std::vector<WheelsetContact>& World::wheel_contacts() const { return impl_->contacts; }
-void World::set_external_force(BodyId id, const Vec3& force) {
-  impl_->external_forces.at(size_t(id.index)) = force;
+void World::set_external_force(BodyId id, const Vec3& force, const Vec3& arm) {
+  impl_->external_forces.at(size_t(id.index)) = {force, arm};
 }
 const SceneDescription& World::scene() const { return impl_->scene; }
 std::vector<ScenePose> World::dynamic_poses() const {

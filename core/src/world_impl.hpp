@@ -221,7 +221,11 @@ struct World::Impl {
   std::vector<WheelsetContact> contacts;
   std::vector<SeatState> seats;
   std::vector<CouplerState> coupler_states;  // one per coupler
-  std::vector<Vec3> external_forces;  // per body, world frame
+  struct ExternalForce {
+    Vec3 force = Vec3::Zero();  // world frame [N]
+    Vec3 arm = Vec3::Zero();    // from the centre of gravity, world frame [m]
+  };
+  std::vector<ExternalForce> external_forces;  // per body
   // Hand-over: whether each wheel (wheelset k, 0 left / 1 right) is carried
   // by the wheel-rail force element (true) or by Bullet collision.
   std::vector<std::array<bool, 2>> on_rail;

@@ -309,7 +309,8 @@ void World::Impl::apply_guide() {
 
 void World::Impl::apply_external_forces() {
   for (size_t i = 0; i < rigid.size(); ++i)
-    if (!external_forces[i].isZero()) rigid[i]->applyCentralForce(to_bt(external_forces[i]));
+    if (const ExternalForce& e = external_forces[i]; !e.force.isZero())
+      rigid[i]->applyForce(to_bt(e.force), to_bt(e.arm));
 }
 
 void World::Impl::check_state() const {

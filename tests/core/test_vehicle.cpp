@@ -67,6 +67,44 @@ TEST(VehicleStatic, WagonWheelForcesCarryTheWeight) {
          " % of the weight; worst wheel " + num(100 * worst) + " % off its share");
 }
 
+// The load path: a payload 2 m ahead of the body's centre reaches the
+// bogies by the lever rule between the centre pivots, and each bogie's
+// four wheels share its load equally (the pivot is at the bogie's centre).
+// The symmetric wagon above cannot tell a misplaced pivot; this can.
+TEST(VehicleStatic, OffCentrePayloadFollowsTheLeverRule) {
+  World w(test::load("wagon-52kmh-straight.yaml", {{"vehicle.speed", "0 m/s"}}));
+  const BodyId body = w.bodies_with_role(BodyRole::CarBody)[0];
+  const auto bogies = w.bodies_with_role(BodyRole::BogieFrame);
+  ASSERT_EQ(bogies.size(), 2u);
+  const double payload = 20e3, ahead = 2.0;  // [N], [m]
+  w.set_external_force(body, Vec3(0, 0, -payload), Vec3(ahead, 0, 0));
+  run_for(w, 1.5);
+  std::vector<double> mean(8, 0.0);
+  const long n = std::lround(0.5 / w.time_step());
+  for (long i = 0; i < n; ++i) {
+    w.step();
+    for (size_t k = 0; k < 4; ++k)
+      for (int s = 0; s < 2; ++s) mean[2 * k + s] += w.wheel_contacts()[k].wheel[size_t(s)].vertical_force / double(n);
+  }
+  // By hand, from the pivots' places (the bogies' x) and the tables' masses.
+  const double x_body = w.state(body).position.x();
+  const double x_front = w.state(bogies[0]).position.x(), x_rear = w.state(bogies[1]).position.x();
+  ASSERT_GT(x_front, x_rear);
+  const double span = x_front - x_rear;
+  const double body_weight = 5000 * g, bogie_weight = 4500 * g;  // Tables 7 and 6
+  const double front = body_weight * (x_body - x_rear) / span + payload * (x_body + ahead - x_rear) / span;
+  const double rear = body_weight + payload - front;
+  double worst = 0;
+  for (size_t i = 0; i < 8; ++i) {
+    const double expected = ((i < 4 ? front : rear) + bogie_weight) / 4;
+    EXPECT_NEAR(mean[i], expected, 0.02 * expected) << "wheel " << i;
+    worst = std::max(worst, std::abs(mean[i] / expected - 1));
+  }
+  report("payload 20 kN 2 m ahead: wheels by hand " + num((front + bogie_weight) / 4e3) + " / " +
+         num((rear + bogie_weight) / 4e3) + " kN (front / rear bogie), worst wheel " + num(100 * worst) +
+         " % off");
+}
+
 TEST(VehicleStatic, LoneBogieWheelForcesCarryItsWeight) {
   World w(test::load("bogie-27kmh-straight.yaml", {{"vehicle.speed", "0 m/s"}}));
   const double weight = 3800 * g;  // Table 1

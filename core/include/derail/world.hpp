@@ -123,9 +123,10 @@ class World {
   // as applied in the last step.
   const std::vector<WheelsetContact>& wheel_contacts() const;
 
-  // A load applied at the body's centre of gravity every step from now on,
-  // world frame [N] (tests, quasi-static pushes). Zero removes it.
-  void set_external_force(BodyId id, const Vec3& force);
+  // A load applied every step from now on, world frame [N] (tests,
+  // quasi-static pushes), at `arm` from the body's centre of gravity (world
+  // frame [m]; zero: at the centre). A zero force removes it.
+  void set_external_force(BodyId id, const Vec3& force, const Vec3& arm = Vec3::Zero());
   const std::vector<SeatState>& seats() const;
   // Couplers of a train, front to back (empty for a vehicle alone).
   const std::vector<CouplerState>& couplers() const;
