@@ -236,10 +236,10 @@ TEST(VehicleFlange, LateralImpactMeetsTheFlange) {
   // On the tread the lateral force is creep, bounded by friction (mu = 0.3)
   // plus the small lateral share of the normal force on the coned tread.
   EXPECT_LT(ratio_before, 0.3 + 0.15);
-  // On the flange it is an order of magnitude larger.
   report("flange reached at y = " + num(y_contact * 1e3) + " mm (clearance " +
          num(clearance * 1e3) + " mm); lateral force " + num(before / 1e3) +
          " kN before, " + num(after / 1e3) + " kN on the flange");
+  // On the flange it is an order of magnitude larger.
   EXPECT_GT(after, 5 * before);
 }
 
