@@ -211,8 +211,7 @@ void TimeSeriesRecorder::measure_clearance(const World& world, double t) {
         if (gap < -c.width) breach(c.wall + ": " + part + " crossed it", t);
         if (!c.seen || gap < c.min) {
           c.min = gap, c.time = t, c.seen = true;
-          c.part = world.bodies()[size_t(id.index)].name + (side == 0 ? ".left" : ".right") +
-                   (f.axle ? " axle end" : "");
+          c.part = part + (side == 0 ? ".left" : ".right") + (f.axle ? " axle end" : "");
         }
       }
     }
