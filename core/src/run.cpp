@@ -340,17 +340,23 @@ std::string summary_json(const Scenario& sc, const RunResult& r) {
           .end_object();
   j.end_array();
   j.begin_array("dcp_load_cells");
-  for (const LoadCell& c : r.load_cells)
+  for (const LoadCell& c : r.load_cells) {
     j.begin_object()
         .value("wall", c.wall)
         .value("segment", c.segment)
         .value("x0", c.x0)
         .value("x1", c.x1)
-        .value("peak_force", c.peak)
+        .value("peak_force", c.peak)  // the design load (LoadCell)
         .value("peak_time", c.peak_time)
-        .value("peak_force_step", c.peak_step)
-        .value("impulse", c.impulse)
-        .end_object();
+        .value("peak_force_step", c.contact_peak_step)
+        .value("impulse", c.impulse);
+    if (sc.simulation.impact_law == "crushing")
+      j.value("yielded", c.yielded)
+          .value("peak_displacement", c.peak_displacement)
+          .value("contact_peak_force", c.contact_peak)
+          .value("contact_peak_time", c.contact_peak_time);
+    j.end_object();
+  }
   j.end_array();
   j.begin_object("lateral_deviation");  // max |y| of each wheelset and the body's front, centre, rear
   for (const Deviation& d : r.maxima.lateral_deviation)

@@ -340,6 +340,7 @@ void serialize(A& a, SimulationSpec& x) {
   a.quantity("time_step", x.time_step, dim::time);
   a.quantity("gravity", x.gravity, dim::acceleration);
   a.integer("solver_iterations", x.solver_iterations);
+  a.string("impact_law", x.impact_law);
 }
 
 template <class A>
@@ -372,6 +373,7 @@ void serialize(A& a, SleeperSpec& x) {
   a.quantity("first_position", x.first_position, dim::length);
   a.boolean("breakable", x.breakable);
   a.quantity("break_impulse", x.break_impulse, dim::impulse);
+  a.quantity("break_force", x.break_force, dim::force);
   a.quantity("mass", x.mass, dim::mass);
 }
 
@@ -558,11 +560,17 @@ void serialize(A& a, MaterialSpec& x) {
   a.quantity("stiffness", x.stiffness, dim::stiffness);
   a.quantity("damping", x.damping, dim::damping);
   a.quantity("friction", x.friction, dim::none);
+  a.quantity("youngs_modulus", x.youngs_modulus, dim::pressure);
+  a.quantity("poisson_ratio", x.poisson_ratio, dim::none);
+  a.quantity("strength", x.strength, dim::pressure);
+  a.quantity("confinement", x.confinement, dim::none);
+  a.quantity("density", x.density, dim::density);
 }
 
 template <class A>
 void serialize(A& a, MaterialsSpec& x) {
   a.mapping("concrete", x.concrete);
+  a.mapping("slab_concrete", x.slab_concrete);
   a.mapping("steel", x.steel);
 }
 
@@ -591,6 +599,15 @@ void serialize(A& a, FlareSpec& x) {
 }
 
 template <class A>
+void serialize(A& a, AnchorageSpec& x) {
+  a.quantity("stiffness", x.stiffness, dim::stiffness);
+  a.quantity("damping", x.damping, dim::damping);
+  a.quantity("strength", x.strength, dim::force);
+  a.quantity("residual", x.residual, dim::force);
+  a.quantity("softening", x.softening, dim::length);
+}
+
+template <class A>
 void serialize(A& a, ContainmentSpec& x) {
   a.integer("type", x.type, kRequired);
   a.string("side", x.side);
@@ -601,6 +618,7 @@ void serialize(A& a, ContainmentSpec& x) {
   a.quantity("width", x.width, dim::length);
   a.quantity("load_cell_length", x.load_cell_length, dim::length);
   a.optional_quantity("stiffness", x.stiffness, dim::stiffness);
+  a.mapping("anchorage", x.anchorage);
   a.optional_mapping("entry_flare", x.entry_flare);
   a.optional_mapping("exit_flare", x.exit_flare);
 }
@@ -1322,13 +1340,22 @@ void validate_derailment(const Scenario& s, const Validator& v, double vehicle_f
   using dim::length;
   const TrackSpec& tr = s.track;
   v.positive("track.sleepers.break_impulse", tr.sleepers.break_impulse, dim::impulse);
+  v.positive("track.sleepers.break_force", tr.sleepers.break_force, dim::force);
+  if (s.simulation.impact_law != "bullet" && s.simulation.impact_law != "crushing")
+    v.fail_at("simulation.impact_law", "'" + s.simulation.impact_law + "' is not an impact law (expected bullet or crushing)");
   v.positive("track.sleepers.mass", tr.sleepers.mass, dim::mass);
-  for (const char* m : {"concrete", "steel"}) {
-    const MaterialSpec& ms = std::string(m) == "concrete" ? s.materials.concrete : s.materials.steel;
+  for (const auto& [m, ms] : {std::pair{"concrete", &s.materials.concrete},
+                               std::pair{"slab_concrete", &s.materials.slab_concrete},
+                               std::pair{"steel", &s.materials.steel}}) {
     const std::string p = std::string("materials.") + m;
-    v.positive(p + ".stiffness", ms.stiffness, dim::stiffness);
-    v.non_negative(p + ".damping", ms.damping, dim::damping);
-    v.range(p + ".friction", ms.friction, dim::none, 0.0, false, 1.5, false);
+    v.positive(p + ".stiffness", ms->stiffness, dim::stiffness);
+    v.non_negative(p + ".damping", ms->damping, dim::damping);
+    v.range(p + ".friction", ms->friction, dim::none, 0.0, false, 1.5, false);
+    v.range(p + ".youngs_modulus", ms->youngs_modulus, dim::pressure, 1e8, true, 1e12, true);
+    v.range(p + ".poisson_ratio", ms->poisson_ratio, dim::none, 0.0, true, 0.5, false);
+    v.range(p + ".strength", ms->strength, dim::pressure, 1e5, true, 1e10, true);
+    v.range(p + ".confinement", ms->confinement, dim::none, 1.0, false, 10.0, false);
+    v.range(p + ".density", ms->density, dim::density, 100.0, true, 30000.0, true);
   }
 
   if (const auto& d = s.derailment_device) {
@@ -1377,6 +1404,12 @@ void validate_derailment(const Scenario& s, const Validator& v, double vehicle_f
     v.positive(p + ".width", c.width, length);
     v.positive(p + ".load_cell_length", c.load_cell_length, length);
     if (c.stiffness) v.positive(p + ".stiffness", *c.stiffness, dim::stiffness);
+    const AnchorageSpec& an = c.anchorage;
+    v.positive(p + ".anchorage.stiffness", an.stiffness, dim::stiffness);
+    v.non_negative(p + ".anchorage.damping", an.damping, dim::damping);
+    v.positive(p + ".anchorage.strength", an.strength, dim::force);
+    v.range(p + ".anchorage.residual", an.residual, dim::force, 0.0, false, an.strength, false);
+    v.positive(p + ".anchorage.softening", an.softening, dim::length);
     // Flares: within the wall, and the wall at least 0.1 m thick at its tip
     // (a type 1 wall is set back on both faces).
     const double flared =

@@ -29,7 +29,14 @@ class SeamlessDispatcher : public btCollisionDispatcher {
   void dispatchAllCollisionPairs(btOverlappingPairCache* pairs, const btDispatcherInfo& info,
                                  btDispatcher* dispatcher) override;
 
+  bool needsResponse(const btCollisionObject* body0, const btCollisionObject* body1) override {
+    return !(solver_ignores && solver_ignores(body0, body1)) && btCollisionDispatcher::needsResponse(body0, body1);
+  }
+
   std::function<void()> after_narrow_phase;
+  // Pairs whose contacts a force element of the world carries instead of
+  // the solver (the impact law): their manifolds are kept, not solved.
+  std::function<bool(const btCollisionObject*, const btCollisionObject*)> solver_ignores;
 };
 
 }  // namespace derail

@@ -71,7 +71,7 @@ struct NamedDimension {
   std::string_view noun;
 };
 
-constexpr std::array<NamedDimension, 21> kNamedDimensions{{
+constexpr std::array<NamedDimension, 22> kNamedDimensions{{
     {dim::none, "", "a plain number"},
     {dim::mass, "kg", "a mass"},
     {dim::length, "m", "a length"},
@@ -93,6 +93,7 @@ constexpr std::array<NamedDimension, 21> kNamedDimensions{{
     {kPower, "W", "a power"},
     {Dimension{0, 0, -1, 1}, "rad/s", "an angular velocity"},
     {Dimension{0, 2, 0, 0}, "m^2", "an area"},
+    {dim::density, "kg/m^3", "a density"},
 }};
 
 const NamedDimension* find_named(const Dimension& d) {

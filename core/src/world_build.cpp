@@ -1,6 +1,7 @@
 // core/build: Scenario -> World. Creates every Bullet object in a fixed
 // order (determinism), places the vehicle at rest on its springs and wheels,
 // and sets the explicit world defaults DESIGN.md asks for.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -84,6 +85,7 @@ int World::Impl::add_body(const std::string& name, BodyRole role, double mass,
                          : role == BodyRole::CarBody ? ObjectKind::body : ObjectKind::frame));
   rigid.push_back(std::move(body));
   infos.push_back({name, role, mass});
+  part_shapes.emplace_back();
   return int(rigid.size()) - 1;
 }
 
@@ -97,6 +99,7 @@ void World::Impl::describe_body(int body, const std::string& category, const std
   o.pose.position = to_eigen(rigid[size_t(body)]->getWorldTransform().getOrigin());
   o.parts = std::move(parts);
   o.colour = colour;
+  describe_contact_parts(body, o.parts);
   dynamic_sources.push_back({body, -1});
   scene.dynamic_objects.push_back(int(scene.objects.size()));
   scene.objects.push_back(std::move(o));
@@ -118,13 +121,19 @@ int World::Impl::add_track_box(const std::string& name, const std::string& categ
   obj->setWorldTransform(t);
   obj->setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT);
   obj->setActivationState(ISLAND_SLEEPING);  // static: its AABB is never updated
-  // Compliant contact (DESIGN.md fact 6): concrete and steel by category.
+  // Materials by category; Bullet's compliant contact for what it still
+  // solves (DESIGN.md fact 6), the impact law for the vehicle's strikes on
+  // concrete and fastenings (world_impact.cpp).
   const bool steel = category == "rail" || category == "fastener" || category == "device";
-  const MaterialSpec& m = steel ? scenario.materials.steel : scenario.materials.concrete;
+  const bool slab_concrete = category == "slab" || category == "barrier";
+  const MaterialSpec& m = steel ? scenario.materials.steel
+                          : slab_concrete ? scenario.materials.slab_concrete
+                                          : scenario.materials.concrete;
   obj->setFriction(m.friction);
   obj->setContactStiffnessAndDamping(m.stiffness, m.damping);
   obj->setUserIndex(int(kind));
   obj->setUserIndex2(index);
+  if (category != "rail" && category != "device") add_impact_target(*obj, m, kind, index);
   add_track_object(std::move(obj), grp);
 
   SceneObject o;
@@ -464,10 +473,30 @@ void World::Impl::build_containment() {
           objects.push_back(obj);
         }
       }
-      if (c.stiffness)
+      if (c.stiffness)  // impact_law bullet: the wall's own contact stiffness
         for (int obj : objects)
           track_objects[size_t(obj)]->setContactStiffnessAndDamping(*c.stiffness,
                                                                     scenario.materials.concrete.damping);
+      // The load cells as blocks on their anchorages: each box belongs to
+      // the cell its centre lies in (a flare is one cell).
+      w.segments.assign(cells, Segment{});
+      for (int obj : objects) {
+        btCollisionObject& o = *track_objects[size_t(obj)];
+        const double cx = o.getWorldTransform().getOrigin().x();
+        const int cell = std::clamp(int(std::upper_bound(w.cell_x.begin(), w.cell_x.end(), cx) - w.cell_x.begin()) - 1,
+                                    0, int(cells) - 1);
+        static_cast<ImpactTarget*>(o.getUserPointer())->cell = cell;
+        Segment& seg = w.segments[size_t(cell)];
+        seg.objects.push_back(obj);
+        seg.laid.push_back(o.getWorldTransform());
+        const btVector3 he = static_cast<btBoxShape*>(o.getCollisionShape())->getHalfExtentsWithMargin();
+        seg.mass += 8 * he.x() * he.y() * he.z() * scenario.materials.concrete.density;
+      }
+      const AnchorageSpec& an = c.anchorage;
+      for (Segment& seg : w.segments) seg.law = {an.stiffness, an.damping, an.strength, an.residual, an.softening};
+      w.anchor_peak.assign(cells, 0.0);
+      w.anchor_peak_time.assign(cells, 0.0);
+      w.displacement_peak.assign(cells, 0.0);
       walls.push_back(std::move(w));
     }
   }
@@ -613,10 +642,12 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   dispatcher = std::make_unique<SeamlessDispatcher>(collision_config.get());
   cull.install(*dispatcher);
   dispatcher->after_narrow_phase = [this] { absorb_handover_overlaps(); };
+  crushing = s.simulation.impact_law == "crushing";
+  if (crushing) dispatcher->solver_ignores = &World::Impl::impact_pair;
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<btSequentialImpulseConstraintSolver>();
-  dynamics = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),
-                                                       solver.get(), collision_config.get());
+  dynamics = std::make_unique<DerailDynamicsWorld>(dispatcher.get(), broadphase.get(),
+                                                   solver.get(), collision_config.get());
   dynamics->setGravity(btVector3(0, 0, -s.simulation.gravity));
   dynamics->setForceUpdateAllAabbs(false);  // static track objects never move
   btContactSolverInfo& info = dynamics->getSolverInfo();

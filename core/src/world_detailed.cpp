@@ -10,7 +10,6 @@
 namespace derail {
 namespace {
 
-Mat3 rotation_of(const BodyState& s) { return s.orientation.toRotationMatrix(); }
 
 double stop_energy(double x, double clearance, double stiffness) {
   const double over = std::max(0.0, std::abs(x) - clearance);

@@ -5,7 +5,9 @@
 
 #include <array>
 #include <cmath>
+#include <deque>
 #include <map>
+#include <tuple>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +15,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include "collision_cull.hpp"
+#include "impact/impact.hpp"
 #include "seam_filter.hpp"
 #include "derail/suspension.hpp"
 #include "derail/vehicle_layout.hpp"
@@ -23,6 +26,7 @@ namespace derail {
 
 inline btVector3 to_bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 inline Vec3 to_eigen(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+inline Mat3 rotation_of(const BodyState& s) { return s.orientation.toRotationMatrix(); }
 inline Mat3 to_eigen(const btMatrix3x3& m) {
   Mat3 r;
   for (int i = 0; i < 3; ++i)
@@ -66,8 +70,63 @@ struct Sleeper {
   int loose_body = -1;         // index into loose_sleepers once broken
   int scene_object = -1;
   double x = 0;
-  double strike_impulse = 0;   // horizontal impulse of the current strike [N s]
+  double strike_impulse = 0;   // impact_law bullet: horizontal impulse of the current strike [N s]
   int quiet_steps = 0;         // steps since the last wheel contact
+};
+
+// A track object the vehicle's steel parts strike through the impact law
+// (world_impact.cpp): what it is made of, and what the strikes left in it.
+// Its collision object's user pointer points here.
+struct ImpactTarget {
+  const MaterialSpec* material = nullptr;
+  ObjectKind kind = ObjectKind::none;
+  int index = 0;               // sleeper index, or wall index for a DCP box
+  int cell = -1;               // a DCP box's load cell
+  int id = 0;                  // index in impact_targets
+  double deepest_dent = 0;     // [m] largest permanent indentation left in it
+  double crushing_energy = 0;  // [J] work of crushing done on it
+};
+
+// One steel part's contact with one target (impact law state).
+struct ContactState {
+  impact::CrushingState crush;
+  Vec3 dent_local = Vec3::Zero();  // where the dent is, in the target's frame
+  impact::ContactShape shape;      // as the contact began
+  double pressure = 0;             // [Pa] its crushing limit
+  double force = 0, stiffness = 0; // [N], [N/m] of the last step (its elastic energy)
+  long last_step = -1;
+};
+
+// One contact's force this step, for the bookkeeping (process_contacts).
+struct ImpactRecord {
+  int body;                    // the steel part's body index
+  const ImpactTarget* target;
+  Vec3 force;                  // on the target, world frame [N]
+  Vec3 point;
+  double normal_force;         // [N]
+};
+
+// The steel part's collision shapes, per child of its compound, for the
+// impact law: a cylinder (wheel, flange, axle) or a box.
+struct PartShape {
+  bool cylinder = false;
+  double radius = 0;           // [m] cylinder
+  double width = 0;            // [m] cylinder: along its axis; box: its smallest dimension
+  Vec3 offset = Vec3::Zero();  // in the body's frame
+};
+
+// A load-cell segment of a DCP wall: a block on its anchorage that moves
+// across the track only (its boxes follow it), pushed by the contact
+// forces of this step.
+struct Segment {
+  std::vector<int> objects;         // its track objects
+  std::vector<btTransform> laid;    // their poses as laid (u = 0)
+  double mass = 0;                  // [kg]
+  impact::AnchorageLaw law;
+  impact::AnchorageState state;
+  double u = 0, v = 0;              // lateral displacement [m] and velocity [m/s]
+  double contact_force_y = 0;       // on the segment this step [N]
+  double anchor_force = 0;          // in the anchorage this step [N], restoring
 };
 
 // A DCP wall and its load cells.
@@ -75,7 +134,11 @@ struct Wall {
   int spec = 0;                // index into scenario.containment
   std::string name;            // "dcp_1", "dcp_2.left"
   std::vector<double> cell_x;  // load cell boundaries, start ... end (a flare is one cell)
-  std::vector<double> segment_force;    // this step, lateral |Fy| per load cell [N]
+  std::vector<Segment> segments;        // one per load cell
+  std::vector<double> anchor_peak;      // [N] largest |anchorage force| per cell: the design load
+  std::vector<double> anchor_peak_time;
+  std::vector<double> displacement_peak;  // [m] largest |u| per cell
+  std::vector<double> segment_force;    // this step, lateral contact |Fy| per load cell [N]
   // The peak load is that of the force averaged over the last 1 ms (a load
   // cell's bandwidth): a single step's contact force depends on the step.
   std::vector<std::vector<double>> window;  // per cell, the last steps' forces (ring)
@@ -173,6 +236,25 @@ inline double stop_force(double x, double clearance, double stiffness) {
 // Colours for drawing, linear RGB, by category ("slab", "frame", ...).
 std::array<float, 3> colour_of(const std::string& category);
 
+// Bullet's world, whose collision detection the step runs itself before
+// the force elements (so that the impact law sees this step's contacts);
+// stepSimulation then does not detect again.
+class DerailDynamicsWorld : public btDiscreteDynamicsWorld {
+ public:
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+  void detect_collisions() {
+    btDiscreteDynamicsWorld::performDiscreteCollisionDetection();
+    detected_ = true;
+  }
+  void performDiscreteCollisionDetection() override {
+    if (!detected_) btDiscreteDynamicsWorld::performDiscreteCollisionDetection();
+    detected_ = false;
+  }
+
+ private:
+  bool detected_ = false;
+};
+
 struct World::Impl {
   explicit Impl(const Scenario& s);
   ~Impl();
@@ -184,7 +266,7 @@ struct World::Impl {
   std::unique_ptr<SeamlessDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
-  std::unique_ptr<btDiscreteDynamicsWorld> dynamics;
+  std::unique_ptr<DerailDynamicsWorld> dynamics;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::map<std::array<double, 3>, btCollisionShape*> box_shapes;  // track boxes by half extents
   std::vector<std::unique_ptr<btCollisionObject>> track_objects;
@@ -247,7 +329,13 @@ struct World::Impl {
   std::vector<Event> events;
   // Strikes in progress: (wheel key = 2 k + side, sleeper) pairs in contact last step.
   std::vector<std::pair<int, int>> strikes_active;
-  std::vector<int> pending;          // sleepers whose current strike impulse is not zero
+  std::vector<int> pending;          // impact_law bullet: sleepers whose strike impulse is not zero
+  bool crushing = false;             // simulation.impact_law is crushing
+  // Impact law (world_impact.cpp).
+  std::deque<ImpactTarget> impact_targets;  // stable: objects point at them
+  std::map<std::tuple<int, int, int>, ContactState> contact_states;  // (body, child, target id)
+  std::vector<ImpactRecord> impact_records;  // this step's
+  std::vector<std::vector<PartShape>> part_shapes;  // per body
   StepProfile profile;
 
   btCollisionShape* keep(std::unique_ptr<btCollisionShape> shape);
@@ -265,12 +353,22 @@ struct World::Impl {
   void build_device();
   void build_containment();
   void update_hand_over();
-  void process_contacts();
+  void process_contacts();         // impact_law crushing (world_impact.cpp)
+  void process_solver_contacts();  // impact_law bullet
   // Track objects (track_window.cpp).
   void add_track_object(std::unique_ptr<btCollisionObject> obj, int grp);
   void index_track_objects();  // after the track is built
   void update_track_window();  // every kTrackWindowEvery steps
-  void break_sleeper(int index);
+  void break_sleeper(int index, double force);
+  // Impacts (world_impact.cpp).
+  static bool impact_pair(const btCollisionObject* a, const btCollisionObject* b);
+  ImpactTarget& add_impact_target(btCollisionObject& obj, const MaterialSpec& material, ObjectKind kind, int index);
+  void describe_contact_parts(int body, const std::vector<ScenePart>& parts);
+  void apply_impacts();
+  void move_segments();
+  double segment_energy() const;
+  int rigid_index(const btCollisionObject* o) const;
+  std::string part_name(const ImpactRecord& r, int* wheel_key) const;
   void set_wheelset_mask(int k);
   // Whether wheelset k's collision shape overlaps its rail on `side` (0
   // left) by more than a resting contact, as Bullet sees it.

@@ -21,7 +21,6 @@ double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-Mat3 rotation_of(const BodyState& s) { return s.orientation.toRotationMatrix(); }
 
 // Position and velocity of a point fixed in a body.
 struct PointMotion {
@@ -501,37 +500,9 @@ void World::Impl::update_hand_over() {
 
 // --- sleepers and DCP walls: contact bookkeeping after the Bullet step ---
 
-void World::Impl::break_sleeper(int index) {
-  Sleeper& s = sleepers[size_t(index)];
-  btCollisionObject* held = track_objects[size_t(s.object)].get();
-  const SleeperSpec& spec = scenario.track.sleepers;
-  btCollisionShape* shape = held->getCollisionShape();
-  const btTransform pose = held->getWorldTransform();
-  // Struck, so in the track window: out of it for good.
-  dynamics->removeCollisionObject(held);
-  track_slots[size_t(s.object)].retired = true;
-  track_slots[size_t(s.object)].in_world = false;
-  const auto pos = std::find(track_by_x0.begin(), track_by_x0.end(), s.object) - track_by_x0.begin();
-  track_in_world.erase(std::remove(track_in_world.begin(), track_in_world.end(), int(pos)), track_in_world.end());
-  // A box's principal inertia.
-  const double m = spec.mass, a = spec.width, b = spec.length, c = spec.height;
-  const btVector3 inertia(m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12);
-  btRigidBody::btRigidBodyConstructionInfo info(m, nullptr, shape, inertia);
-  info.m_startWorldTransform = pose;
-  auto body = std::make_unique<btRigidBody>(info);
-  const MaterialSpec& concrete = scenario.materials.concrete;
-  body->setFriction(concrete.friction);
-  body->setContactStiffnessAndDamping(concrete.stiffness, concrete.damping);
-  body->setUserIndex(int(ObjectKind::sleeper));
-  body->setUserIndex2(index);
-  dynamics->addRigidBody(body.get(), group::loose, group::loose_mask);
-  s.loose_body = int(loose_sleepers.size());
-  loose_sleepers.push_back(std::move(body));
-  events.push_back({double(steps) * dt, "sleeper_broken", "sleeper_" + std::to_string(index),
-                    "loose body from now on", s.strike_impulse});
-}
-
-void World::Impl::process_contacts() {
+// Bookkeeping of the contacts Bullet's solver resolved (impact_law: bullet):
+// the impulses it applied to sleepers and walls.
+void World::Impl::process_solver_contacts() {
   const double t = double(steps) * dt;
   for (Wall& w : walls) {
     std::fill(w.segment_force.begin(), w.segment_force.end(), 0.0);
@@ -611,7 +582,7 @@ void World::Impl::process_contacts() {
         }
       }
       if (scenario.track.sleepers.breakable && s.strike_impulse > scenario.track.sleepers.break_impulse)
-        break_sleeper(si);
+        break_sleeper(si, s.strike_impulse);
     } else {
       Wall& w = walls[size_t(track->getUserIndex2())];
       const double fy = std::abs(impulse.y()) / dt;
@@ -717,7 +688,9 @@ double World::mechanical_energy() const {
   }
   e += w.nest_energy();  // detailed frame model's spring nests
   e += w.coupler_energy();
-  // Hertz wheel-rail and Bullet's compliant contacts store < 1 J: not counted.
+  e += w.segment_energy();  // DCP segments on their anchorages
+  // Hertz wheel-rail, the impact law's elastic branch and Bullet's compliant
+  // contacts store < 0.1 kJ: not counted.
   return e;
 }
 
@@ -732,9 +705,14 @@ std::vector<LoadCell> World::load_cells() const {
   std::vector<LoadCell> cells;
   for (const Wall& w : impl_->walls)
     for (size_t c = 0; c < w.segment_force.size(); ++c)
-      cells.push_back({w.name, int(c), w.cell_x[c], w.cell_x[c + 1], w.segment_force[c],
-                       w.segment_peak[c], w.segment_peak_time[c], w.segment_peak_step[c],
-                       w.segment_impulse[c]});
+      // The design load: the anchorage's force, or with the solver's rigid
+      // walls (impact_law: bullet) the contact force's 1 ms mean.
+      cells.push_back({w.name, int(c), w.cell_x[c],  w.cell_x[c + 1],
+                       impl_->crushing ? std::abs(w.segments[c].anchor_force) : w.segment_force[c],
+                       impl_->crushing ? w.anchor_peak[c] : w.segment_peak[c],
+                       impl_->crushing ? w.anchor_peak_time[c] : w.segment_peak_time[c], w.segment_force[c], w.segment_peak[c],
+                       w.segment_peak_time[c], w.segment_peak_step[c], w.segment_impulse[c],
+                       w.segments[c].u, w.displacement_peak[c], w.segments[c].state.yielded()});
   return cells;
 }
 
@@ -745,6 +723,10 @@ void World::step() {
   w.apply_wheel_rail();
   w.update_hand_over();
   const auto t1 = Clock::now();
+  if (w.crushing) {
+    w.dynamics->detect_collisions();  // this step's contacts, for the impact law and the solver
+    w.apply_impacts();
+  }
   w.apply_suspension();
   w.apply_nests();  // detailed frame model only (world_detailed.cpp)
   w.apply_couplers();  // trains only
@@ -753,7 +735,8 @@ void World::step() {
   const auto t2 = Clock::now();
   w.dynamics->stepSimulation(w.dt, 0);
   ++w.steps;
-  w.process_contacts();
+  if (w.crushing) w.process_contacts();
+  else w.process_solver_contacts();
   const auto t3 = Clock::now();
   w.read_states(false);
   w.check_state();

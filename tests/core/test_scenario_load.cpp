@@ -151,6 +151,7 @@ Numbers AllNumbers(const Scenario& s) {
   n.emplace_back("track.sleepers.first_position", t.sleepers.first_position);
   n.emplace_back("track.sleepers.breakable", t.sleepers.breakable);
   n.emplace_back("track.sleepers.break_impulse", t.sleepers.break_impulse);
+  n.emplace_back("track.sleepers.break_force", t.sleepers.break_force);
   n.emplace_back("track.sleepers.mass", t.sleepers.mass);
   n.emplace_back("track.fasteners.enabled", t.fasteners.enabled);
   n.emplace_back("track.fasteners.distance_from_rail", t.fasteners.distance_from_rail);
@@ -237,11 +238,18 @@ Numbers AllNumbers(const Scenario& s) {
   n.emplace_back("vehicle.wheelset.axle_box_spacing", w.axle_box_spacing);
   n.emplace_back("vehicle.initial_lateral_offset", v.initial_lateral_offset);
   n.emplace_back("vehicle.initial_lateral_velocity", v.initial_lateral_velocity);
-  for (const char* m : {"concrete", "steel"}) {
-    const MaterialSpec& ms = std::string(m) == "concrete" ? s.materials.concrete : s.materials.steel;
-    n.emplace_back(std::string("materials.") + m + ".stiffness", ms.stiffness);
-    n.emplace_back(std::string("materials.") + m + ".damping", ms.damping);
-    n.emplace_back(std::string("materials.") + m + ".friction", ms.friction);
+  for (const auto& [m, ms] : {std::pair{"concrete", &s.materials.concrete},
+                               std::pair{"slab_concrete", &s.materials.slab_concrete},
+                               std::pair{"steel", &s.materials.steel}}) {
+    const std::string key = std::string("materials.") + m;
+    n.emplace_back(key + ".stiffness", ms->stiffness);
+    n.emplace_back(key + ".damping", ms->damping);
+    n.emplace_back(key + ".friction", ms->friction);
+    n.emplace_back(key + ".youngs_modulus", ms->youngs_modulus);
+    n.emplace_back(key + ".poisson_ratio", ms->poisson_ratio);
+    n.emplace_back(key + ".strength", ms->strength);
+    n.emplace_back(key + ".confinement", ms->confinement);
+    n.emplace_back(key + ".density", ms->density);
   }
   if (const auto& d = s.derailment_device) {
     n.emplace_back("derailment_device.position", d->position);
@@ -269,6 +277,11 @@ Numbers AllNumbers(const Scenario& s) {
     n.emplace_back(key + ".width", dcp.width);
     n.emplace_back(key + ".load_cell_length", dcp.load_cell_length);
     n.emplace_back(key + ".stiffness", dcp.stiffness.value_or(none));
+    n.emplace_back(key + ".anchorage.stiffness", dcp.anchorage.stiffness);
+    n.emplace_back(key + ".anchorage.damping", dcp.anchorage.damping);
+    n.emplace_back(key + ".anchorage.strength", dcp.anchorage.strength);
+    n.emplace_back(key + ".anchorage.residual", dcp.anchorage.residual);
+    n.emplace_back(key + ".anchorage.softening", dcp.anchorage.softening);
   }
   for (std::size_t i = 0; i < s.instruments.size(); ++i) {
     const std::string key = "instruments[" + std::to_string(i) + "].point";
@@ -309,6 +322,7 @@ std::vector<std::pair<std::string, std::string>> AllStrings(const Scenario& s) {
   std::vector<std::pair<std::string, std::string>> out = {
       {"name", s.name},
       {"description", s.description},
+      {"simulation.impact_law", s.simulation.impact_law},
       {"track.rail.profile", s.track.rail.profile.path},
       {"vehicle.name", s.vehicle.name},
       {"vehicle.bogie.kind", s.vehicle.bogie.kind},
@@ -1074,7 +1088,7 @@ TEST(ScenarioOverrides, ErrorsPointIntoTheOverride) {
 // Every key set to a value that differs from its default.
 const std::string kFull = R"(name: full
 description: "Every key set: \"quoted\", back\\slash, tab\tand unicode \u00e9."
-simulation: {duration: 2.5 s, time_step: 0.25 ms, gravity: 9.81 m/s^2, solver_iterations: 37}
+simulation: {duration: 2.5 s, time_step: 0.25 ms, gravity: 9.81 m/s^2, solver_iterations: 37, impact_law: crushing}
 output: {timeseries_rate: 333 Hz}
 track:
   length: 120 m
@@ -1089,7 +1103,7 @@ track:
     pad_thickness: 9 mm
   slab: {width: 2.9 m, thickness: 0.31 m}
   sleepers: {spacing: 0.6 m, length: 2.5 m, width: 0.27 m, height: 0.21 m, first_position: 0.3 m,
-             breakable: false, break_impulse: 2 kN*s, mass: 260 kg}
+             breakable: false, break_impulse: 2 kN*s, break_force: 600 kN, mass: 260 kg}
   fasteners: {enabled: false, distance_from_rail: 0.16 m, length: 0.11 m, width: 0.05 m, height: 0.07 m}
   side_barriers: {offset: 2.1 m, height: 0.6 m, thickness: 0.25 m}
 contact: {youngs_modulus: 200 GPa, poisson_ratio: 0.29, damping: 0.1 s/m, rail_crown_radius: 0.3001 m}
@@ -1166,8 +1180,12 @@ vehicle:
   initial_lateral_offset: 3 mm
   initial_lateral_velocity: -0.1 m/s
 materials:
-  concrete: {stiffness: 400 kN/mm, damping: 300 kN*s/m, friction: 0.55}
-  steel: {stiffness: 1500 kN/mm, damping: 400 kN*s/m, friction: 0.25}
+  concrete: {stiffness: 400 kN/mm, damping: 300 kN*s/m, friction: 0.55, youngs_modulus: 36 GPa,
+             poisson_ratio: 0.18, strength: 45 MPa, confinement: 2.5, density: 2400 kg/m^3}
+  slab_concrete: {stiffness: 450 kN/mm, damping: 350 kN*s/m, friction: 0.5, youngs_modulus: 31 GPa,
+                  poisson_ratio: 0.21, strength: 25 MPa, confinement: 2, density: 2350 kg/m^3}
+  steel: {stiffness: 1500 kN/mm, damping: 400 kN*s/m, friction: 0.25, youngs_modulus: 205 GPa,
+          poisson_ratio: 0.29, strength: 600 MPa, confinement: 2.8, density: 7800 kg/m^3}
 derailment_device:
   position: 40 m
   side: right
@@ -1185,7 +1203,8 @@ derailment_device:
   guide_max_force: 250 kN
 containment:
   - {type: 2, side: left, start: 45 m, end: 90 m, offset: 1.1 m, height: 0.3 m, width: 0.35 m,
-     load_cell_length: 4 m, stiffness: 300 kN/mm}
+     load_cell_length: 4 m, stiffness: 300 kN/mm,
+     anchorage: {stiffness: 30 kN/mm, damping: 20 kN*s/m, strength: 300 kN, residual: 60 kN, softening: 25 mm}}
 instruments:
   - {name: probe, type: tracker, body: bogie_2, point: {x: 1 m, y: -0.5 m, z: 0.25 m}}
 instrument_rate: 1 kHz
@@ -1310,6 +1329,7 @@ TEST(ScenarioResolved, WagonResolvedTextIsFixed) {
       "  time_step: 0.0005 s\n"
       "  gravity: 9.80665 m/s^2\n"
       "  solver_iterations: 20\n"
+      "  impact_law: \"bullet\"\n"
       "output:\n"
       "  timeseries_rate: 1000 Hz\n"
       "track:\n"

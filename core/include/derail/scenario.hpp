@@ -29,6 +29,12 @@ struct SimulationSpec {
   double time_step = 0.5e-3;       // [s] fixed step
   double gravity = 9.80665;        // [m/s^2]
   int solver_iterations = 20;      // Bullet sequential-impulse iterations
+  // How the vehicle's steel parts meet the track's concrete and fastenings
+  // once derailed: "bullet", Bullet's solver against rigid walls through a
+  // compliant contact (materials.*.stiffness); "crushing", the impact law of
+  // docs/model.md "Impacts" (concrete that crushes, DCP segments on
+  // anchorages, sleepers breaking out by force). Work in progress (issue 14).
+  std::string impact_law = "bullet";
 };
 
 struct OutputSpec {
@@ -61,11 +67,16 @@ struct SleeperSpec {
   double width = 0.28;             // [m] along the track
   double height = 0.22;            // [m]
   double first_position = 0.325;   // [m] x of the first sleeper centre
-  // Each sleeper is held to the slab until the horizontal impulse it
-  // receives from the wheels within one strike exceeds break_impulse; then
-  // it becomes a loose rigid body of this mass.
+  // Each sleeper is held to the slab (cast into it, Rheda 2000) until the
+  // horizontal force on it from the vehicle's parts exceeds break_force;
+  // then it becomes a loose rigid body of this mass.
   bool breakable = true;
+  // impact_law bullet: the horizontal impulse of one strike that breaks it.
   double break_impulse = 1500;     // [N*s] assumption: order of a derailed wheelset's momentum change at a strike
+  // impact_law crushing: [N] EN 1992-1-1 6.2.5 interface shear,
+  // c f_ctk,0.05 over the sleeper's base: 0.40 (rough interface) x 2.0 MPa
+  // (C30/37 slab) x 2.60 m x 0.28 m.
+  double break_force = 580e3;
   double mass = 250;               // [kg] loose sleeper (Rheda 2000 bi-block pair with girders)
 };
 
@@ -85,18 +96,39 @@ struct SideBarrierSpec {
   double thickness = 0.3;          // [m]
 };
 
-// Contact of wheels and vehicle parts with track objects once Bullet
-// collision carries them (post-derailment): compliant contact, so that
-// reported loads do not depend on the time step.
+// A material of the track or the vehicle.
+// - youngs_modulus, poisson_ratio, strength, confinement: the crushing
+//   contact law (docs/model.md "Impacts") of the vehicle's steel parts on
+//   concrete and fastenings: the contact pressure stays at or below
+//   confinement x strength on a face, strength at an edge.
+// - stiffness, damping: Bullet's compliant contact, for the contacts Bullet
+//   still solves (steel on steel: rails, derailment device; concrete on
+//   concrete: broken sleepers on the slab).
+// - friction: Coulomb friction with steel.
 struct MaterialSpec {
-  double stiffness = 0;            // [N/m] contact stiffness
+  double stiffness = 0;            // [N/m] contact stiffness (Bullet-solved contacts)
   double damping = 0;              // [N*s/m]
-  double friction = 0;             // Coulomb friction with steel wheels
+  double friction = 0;             // Coulomb friction with steel
+  double youngs_modulus = 0;       // [Pa]
+  double poisson_ratio = 0;
+  double strength = 0;             // [Pa] concrete: f_ck; steel: yield strength
+  double confinement = 1;          // limit pressure on a face / strength
+  double density = 0;              // [kg/m^3]
 };
 
+// Defaults (docs/model.md "Impacts" gives the sources):
+// concrete C50/60 and C30/37, EN 1992-1-1 Table 3.1 (f_ck, E_cm), nu = 0.2
+// (3.1.3(4)), confinement 3.0 (6.7, the bound of a partially loaded area),
+// 2500 kg/m^3 reinforced (EN 1991-1-1 Table A.1); steel 210 GPa, nu 0.3,
+// yield 500 MPa (the low end for rail and wheel steels), confinement 3.0
+// (Tabor: indentation hardness of a metal ~ 3 x yield).
 struct MaterialsSpec {
-  MaterialSpec concrete{5e8, 4e5, 0.6};  // slab, sleepers, side barriers, DCP walls (assumption)
-  MaterialSpec steel{2e9, 5e5, 0.3};     // rails, fasteners, derailment device (assumption)
+  // Sleepers and DCP blocks: C50/60.
+  MaterialSpec concrete{5e8, 4e5, 0.6, 37e9, 0.2, 50e6, 3.0, 2500};
+  // Slab and side barriers: C30/37.
+  MaterialSpec slab_concrete{5e8, 4e5, 0.6, 33e9, 0.2, 30e6, 3.0, 2500};
+  // Vehicle parts, rails, fasteners, derailment device.
+  MaterialSpec steel{2e9, 5e5, 0.3, 210e9, 0.3, 500e6, 3.0, 7850};
 };
 
 // The derailment device of the study's field tests (DESIGN.md): a ramp on
@@ -141,6 +173,17 @@ struct FlareSpec {
   double offset = 0.1;             // [m] set-back of the guiding face at the end
 };
 
+// What holds each load-cell segment of a DCP wall to the slab: its anchors,
+// as a lateral spring-damper that yields. Per segment. Defaults: the
+// quasi-static tests of shared/reference/dcp-structures.md (docs/model.md).
+struct AnchorageSpec {
+  double stiffness = 23.2e6;       // [N/m] 207 kN at 8.93 mm (Buildings 2024, 14(1), 171)
+  double damping = 26e3;           // [N*s/m] assumption: ~5 % of critical for a 5 m type 1 segment
+  double strength = 259e3;         // [N] 1.25 x 207 kN (capacity 125-168 % of design, Buildings 2024, 14(10), 3252)
+  double residual = 50e3;          // [N] assumption: friction and dowel action after the anchors fail
+  double softening = 0.020;        // [m] assumption: plastic travel from strength to residual
+};
+
 struct ContainmentSpec {
   int type = 1;
   std::string side = "both";
@@ -150,7 +193,8 @@ struct ContainmentSpec {
   double height = 0.10;            // [m] top above the rail top
   double width = 0.8;              // [m]
   double load_cell_length = 5.0;   // [m] the wall is instrumented in segments this long
-  std::optional<double> stiffness; // [N/m] contact stiffness; default materials.concrete
+  std::optional<double> stiffness; // [N/m] impact_law bullet: contact stiffness; default materials.concrete
+  AnchorageSpec anchorage;         // impact_law crushing
   std::optional<FlareSpec> entry_flare;  // at `start`; absent: a blunt end
   std::optional<FlareSpec> exit_flare;   // at `end`
 

@@ -37,6 +37,7 @@ inline constexpr Dimension rotational_damping{1, 2, -1, -1};  // N*m*s/rad
 inline constexpr Dimension rotational_stiffness{1, 2, -2, -1};  // N*m/rad
 inline constexpr Dimension hc_damping{0, -1, 1, 0};       // s/m (Hunt-Crossley alpha)
 inline constexpr Dimension impulse{1, 1, -1, 0};          // N*s
+inline constexpr Dimension density{1, -3, 0, 0};          // kg/m^3
 }  // namespace dim
 
 // "kg*m^2", "N/m", "1" for dimensionless.

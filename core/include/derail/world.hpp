@@ -74,15 +74,24 @@ struct Event {
 inline constexpr double kLoadCellWindow = 1e-3;
 
 // One load cell of a DCP wall: a segment of the wall along the track.
+// A load-cell segment of a DCP wall: a block on its anchorage. The design
+// load is the force in the anchorage; the contact force of the vehicle's
+// parts on the block is reported beside it.
 struct LoadCell {
   std::string wall;      // "dcp_1" or "dcp_2.left"
   int segment = 0;       // 0 at the wall's start
   double x0 = 0, x1 = 0; // [m]
-  double force = 0;      // lateral force on the wall in the last step [N]
-  double peak = 0;       // [N] of the force averaged over 1 ms (kLoadCellWindow)
-  double peak_time = 0;  // [s] end of that 1 ms
-  double peak_step = 0;  // [N] of a single step's force (depends on the step)
-  double impulse = 0;    // time integral of the lateral force [N s]
+  double force = 0;      // |anchorage force| in the last step [N]
+  double peak = 0;       // [N] largest |anchorage force|: the DCP design load
+  double peak_time = 0;  // [s]
+  double contact_force = 0;      // lateral contact force on the segment in the last step [N]
+  double contact_peak = 0;       // [N] of the contact force averaged over 1 ms (kLoadCellWindow)
+  double contact_peak_time = 0;  // [s] end of that 1 ms
+  double contact_peak_step = 0;  // [N] of a single step's contact force
+  double impulse = 0;    // time integral of the lateral contact force [N s]
+  double displacement = 0;       // [m] lateral, in the last step
+  double peak_displacement = 0;  // [m] largest |displacement|
+  bool yielded = false;  // the anchorage passed its strength
 };
 
 // Wall time spent in each stage of the last step [s].

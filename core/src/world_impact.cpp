@@ -1,0 +1,461 @@
+// core/sim: impacts of the vehicle's steel parts on the track's concrete
+// and fastenings (issue 14). Bullet finds the contacts (its narrow phase,
+// run at the start of the step); the solver never sees these pairs
+// (SeamlessDispatcher::solver_ignores). Their forces come from the crushing
+// law (impact/impact.hpp) and are applied like any other force element,
+// and the DCP segments move on their anchorages. Then the bookkeeping:
+// sleeper strikes and breaks, wall contact episodes, load cells.
+#include <algorithm>
+#include <array>
+#include <map>
+#include <cmath>
+#include <cstdio>
+
+#include "world_impl.hpp"
+
+namespace derail {
+namespace {
+
+// The stiffest elastic contact stiffness the explicit step resolves: the
+// contact's own frequency on its effective mass times dt at most 0.5 (an
+// undamped spring stepped explicitly is stable below 2). Only the elastic
+// branch is affected, which carries hundredths of a millimetre before the
+// crushing limit takes over; halving dt raises the bound by four.
+constexpr double kStepStiffnessBound = 0.25;  // (omega dt)^2
+
+// A dent is where the part pressed: contact further than this from it
+// meets fresh material.
+constexpr double kDentRadius = 0.02;  // [m]
+
+// Contact states not touched for this long are dropped.
+constexpr long kForgetSteps = 200;
+
+// Inverse effective mass of a rigid body at `arm` from its centre of mass
+// along the unit direction `dir`.
+double inverse_mass_along(const btRigidBody& b, const Vec3& arm, const Vec3& dir) {
+  const Vec3 rn = arm.cross(dir);
+  return b.getInvMass() + rn.dot(to_eigen(b.getInvInertiaTensorWorld()) * rn);
+}
+
+bool is_vehicle(const btCollisionObject* o) {
+  const ObjectKind k = ObjectKind(o->getUserIndex());
+  return k == ObjectKind::wheelset || k == ObjectKind::frame || k == ObjectKind::body;
+}
+
+}  // namespace
+
+bool World::Impl::impact_pair(const btCollisionObject* a, const btCollisionObject* b) {
+  return (is_vehicle(a) && b->getUserPointer() != nullptr) || (is_vehicle(b) && a->getUserPointer() != nullptr);
+}
+
+ImpactTarget& World::Impl::add_impact_target(btCollisionObject& obj, const MaterialSpec& material, ObjectKind kind,
+                                             int index) {
+  impact_targets.push_back({&material, kind, index, -1, int(impact_targets.size()), 0, 0});
+  obj.setUserPointer(&impact_targets.back());
+  return impact_targets.back();
+}
+
+void World::Impl::describe_contact_parts(int body, const std::vector<ScenePart>& parts) {
+  std::vector<PartShape>& out = part_shapes[size_t(body)];
+  out.clear();
+  for (const ScenePart& p : parts) {
+    PartShape s;
+    s.cylinder = p.kind == ScenePart::Kind::CylinderY;
+    s.offset = p.offset;
+    if (s.cylinder) {
+      s.radius = p.half_extents.x();
+      s.width = 2 * p.half_extents.y();  // along the axle (body y)
+    } else {
+      s.width = 2 * p.half_extents.minCoeff();
+    }
+    out.push_back(s);
+  }
+}
+
+void World::Impl::apply_impacts() {
+  impact_records.clear();
+  const double mu_stability = kStepStiffnessBound / (dt * dt);
+  for (Wall& w : walls)
+    for (Segment& seg : w.segments) seg.contact_force_y = 0;
+
+  // Gather: one contact per child shape of a part and per face of the
+  // target it presses (points whose normals lie within ~25 degrees of the
+  // deepest one's), at its deepest point's depth and normal, acting at the
+  // depth-weighted centre of its points.
+  struct Gathered {
+    const btCollisionObject* part_obj;
+    const btCollisionObject* target_obj;
+    int child, cluster;
+    double depth;
+    Vec3 normal, point, on_target;
+  };
+  std::vector<Gathered> found;
+  const int n = dispatcher->getNumManifolds();
+  for (int i = 0; i < n; ++i) {
+    const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
+    if (m->getNumContacts() == 0) continue;
+    const btCollisionObject* a = m->getBody0();
+    const btCollisionObject* b = m->getBody1();
+    if (!impact_pair(a, b)) continue;
+    const bool part_is_a = is_vehicle(a);
+    const std::size_t first = found.size();
+    std::array<bool, 4> taken{};
+    for (int pass = 0; pass < 4; ++pass) {
+      // The deepest point not yet taken starts a contact.
+      int seed = -1;
+      double deepest = 0;
+      for (int c = 0; c < m->getNumContacts(); ++c)
+        if (!taken[size_t(c)] && -double(m->getContactPoint(c).getDistance()) > deepest)
+          deepest = -double(m->getContactPoint(c).getDistance()), seed = c;
+      if (seed < 0) break;
+      const btManifoldPoint& sp = m->getContactPoint(seed);
+      const int child = part_is_a ? sp.m_index0 : sp.m_index1;
+      // Bullet's normal on B points towards A; ours from the target into the part.
+      const Vec3 normal = (part_is_a ? 1.0 : -1.0) * to_eigen(sp.m_normalWorldOnB);
+      Gathered g{part_is_a ? a : b, part_is_a ? b : a, child, 0, deepest, normal, Vec3::Zero(),
+                 to_eigen(part_is_a ? sp.getPositionWorldOnB() : sp.getPositionWorldOnA())};
+      for (std::size_t j = first; j < found.size(); ++j) g.cluster += found[j].child == child ? 1 : 0;
+      double total = 0;
+      for (int c = 0; c < m->getNumContacts(); ++c) {
+        const btManifoldPoint& p = m->getContactPoint(c);
+        const double d = -double(p.getDistance());
+        const Vec3 nc = (part_is_a ? 1.0 : -1.0) * to_eigen(p.m_normalWorldOnB);
+        if (taken[size_t(c)] || d <= 0 || (part_is_a ? p.m_index0 : p.m_index1) != child || nc.dot(normal) < 0.9)
+          continue;
+        taken[size_t(c)] = true;
+        g.point += d * (to_eigen(p.getPositionWorldOnA()) + to_eigen(p.getPositionWorldOnB())) / 2;
+        total += d;
+      }
+      g.point /= total;
+      found.push_back(g);
+    }
+  }
+  // Contacts per body: the explicit friction and the stiffness bound are
+  // shared among a body's simultaneous contacts, so that together they
+  // cannot overshoot within a step.
+  std::map<const btCollisionObject*, int> per_body;
+  for (const Gathered& g : found) ++per_body[g.part_obj];
+
+  for (const Gathered& g : found) {
+    const btCollisionObject* part_obj = g.part_obj;
+    const btCollisionObject* target_obj = g.target_obj;
+    ImpactTarget& target = *static_cast<ImpactTarget*>(target_obj->getUserPointer());
+    const int child = g.child;
+    const double depth = g.depth;
+    const Vec3& normal = g.normal;
+    const Vec3& point = g.point;
+    const Vec3& on_target = g.on_target;
+    const double sharing = double(per_body[part_obj]);
+    const int body = rigid_index(part_obj);
+    btRigidBody& part = *rigid[size_t(body)];
+    const BodyState& ps = states[size_t(body)];
+    const std::vector<PartShape>& shapes_of_part = part_shapes[size_t(body)];
+    const PartShape& shape = shapes_of_part[size_t(std::clamp(child, 0, int(shapes_of_part.size()) - 1))];
+
+    // The target: a box, by its local coordinates; an edge where the point
+    // lies near two of its faces.
+    const btTransform& tt = target_obj->getWorldTransform();
+    const auto* box = static_cast<const btBoxShape*>(target_obj->getCollisionShape());
+    const Vec3 half = to_eigen(box->getHalfExtentsWithMargin());
+    const Vec3 local = to_eigen(tt.invXform(to_bt(on_target)));
+    const double tol = std::max(0.005, 2 * depth);
+    int near_faces = 0;
+    for (int k = 0; k < 3; ++k) near_faces += std::abs(local[k]) > half[k] - tol ? 1 : 0;
+
+    // The contact's shape (docs/model.md "Impacts"):
+    //  - a flat steel face pressed flat onto a face of the target (a box
+    //    part's face, a wheel's side face) bears on their whole overlap and
+    //    does not crush: elastic;
+    //  - a wheel's side face on the target's top arris crushes the arris
+    //    along the disk's chord at that height (edge);
+    //  - a wheel's rim crushes what it strikes under the curved rim (curved
+    //    face), on a face or on an edge;
+    //  - a box part's edge or corner crushes what it strikes (edge).
+    // The struck material is confined under a face, not at its edges.
+    const Mat3 rp = rotation_of(ps);
+    const bool at_edge = near_faces >= 2;
+    // A cylinder bears over no more of its length than the target spans along its axis.
+    impact::ContactShape cs{impact::ContactShape::Kind::edge, shape.width, 0};
+    if (shape.cylinder) {
+      btVector3 lo, hi;
+      target_obj->getCollisionShape()->getAabb(tt, lo, hi);
+      const Vec3 span = to_eigen(hi - lo);
+      cs.width = std::min(shape.width, span.dot(rp.col(1).cwiseAbs()));
+    }
+    bool flat = false;
+    if (shape.cylinder) {
+      if (std::abs(normal.dot(rp.col(1))) > 0.7) {
+        const Vec3 centre = ps.position + rp * shape.offset;
+        btVector3 lo, hi;
+        target_obj->getCollisionShape()->getAabb(tt, lo, hi);
+        const double below = centre.z() - hi.z();
+        const double chord = below > 0 ? 2 * std::sqrt(std::max(0.0, shape.radius * shape.radius - below * below))
+                                       : 2 * shape.radius;
+        cs.width = std::min(chord, double(hi.x() - lo.x()));  // no longer than the target along the disk
+        flat = !at_edge;
+      } else {
+        // On an edge too: a rim pressed into an arris bears on the faces
+        // beside it as the round rim sinks, as it does on a face.
+        cs = {impact::ContactShape::Kind::curved_face, cs.width, shape.radius};
+      }
+    } else {
+      for (int k = 0; k < 3; ++k) flat = flat || std::abs(normal.dot(rp.col(k))) > 0.97;
+      flat = flat && !at_edge;
+    }
+    if (flat) cs.kind = impact::ContactShape::Kind::flat;
+    const MaterialSpec& tm = *target.material;
+    const MaterialSpec& steel = scenario.materials.steel;
+    double pressure = tm.strength * (at_edge ? 1.0 : tm.confinement);
+
+    // Effective mass along the normal, both sides.
+    const Vec3 arm = point - ps.position;
+    double inv_m = inverse_mass_along(part, arm, normal);
+    const btRigidBody* loose = target.kind == ObjectKind::sleeper ? btRigidBody::upcast(target_obj) : nullptr;
+    Segment* seg = target.cell >= 0 ? &walls[size_t(target.index)].segments[size_t(target.cell)] : nullptr;
+    if (loose) inv_m += inverse_mass_along(*loose, point - to_eigen(loose->getCenterOfMassPosition()), normal);
+    if (seg) inv_m += normal.y() * normal.y() / seg->mass;
+    const double k_material = impact::elastic_stiffness(
+        impact::effective_modulus(steel.youngs_modulus, steel.poisson_ratio, tm.youngs_modulus, tm.poisson_ratio),
+        cs.width);
+    const double k = std::min(k_material, mu_stability / (inv_m * sharing));
+
+    // This part's contact state on this target. A contact keeps the shape
+    // it began with while it lasts (a part sliding on carries its groove
+    // along); a new one near an old dent finds it, elsewhere fresh material.
+    ContactState& st = contact_states[{body, 4 * child + g.cluster, target.id}];
+    if (st.last_step == steps - 1) {
+      cs = st.shape;
+      pressure = st.pressure;
+    } else {
+      if ((local - st.dent_local).norm() > kDentRadius) st.crush = {};
+      st.dent_local = local;
+      st.shape = cs;
+      st.pressure = pressure;
+    }
+    st.last_step = steps;
+    const double dissipated_before = st.crush.dissipated;
+    const double fn = impact::crushing_force(cs, depth, k, pressure, st.crush);
+    st.force = fn;
+    st.stiffness = k;
+    target.deepest_dent = std::max(target.deepest_dent, st.crush.permanent);
+    target.crushing_energy += st.crush.dissipated - dissipated_before;
+    if (!(fn > 0)) continue;
+
+    // Coulomb friction against the sliding at the point, no more than what
+    // stops the sliding within this step (explicit friction stays stable).
+    Vec3 v_rel = ps.velocity + ps.angular_velocity.cross(arm);
+    if (loose)
+      v_rel -= to_eigen(loose->getVelocityInLocalPoint(to_bt(point) - loose->getCenterOfMassPosition()));
+    if (seg) v_rel.y() -= seg->v;
+    const Vec3 vt = v_rel - v_rel.dot(normal) * normal;
+    Vec3 force = fn * normal;
+    if (const double speed = vt.norm(); speed > 1e-9) {
+      const Vec3 dir = vt / speed;
+      double inv_t = inverse_mass_along(part, arm, dir);
+      if (loose) inv_t += inverse_mass_along(*loose, point - to_eigen(loose->getCenterOfMassPosition()), dir);
+      if (seg) inv_t += dir.y() * dir.y() / seg->mass;
+      force -= std::min(tm.friction * fn, speed / (inv_t * dt * sharing)) * dir;
+    }
+    part.applyForce(to_bt(force), to_bt(arm));
+    if (loose)
+      const_cast<btRigidBody*>(loose)->applyForce(to_bt(-force), to_bt(point) - loose->getCenterOfMassPosition());
+    if (seg) seg->contact_force_y -= force.y();
+    impact_records.push_back({body, &target, -force, point, fn});
+  }
+  std::erase_if(contact_states, [this](const auto& kv) { return steps - kv.second.last_step > kForgetSteps; });
+  move_segments();
+}
+
+// Each DCP segment moves across the track on its anchorage (semi-implicit
+// Euler on the contact force of this step), carrying its boxes.
+void World::Impl::move_segments() {
+  const double t = double(steps) * dt;
+  for (Wall& w : walls) {
+    for (size_t c = 0; c < w.segments.size(); ++c) {
+      Segment& seg = w.segments[c];
+      if (seg.contact_force_y == 0 && seg.u == 0 && seg.v == 0) {
+        seg.anchor_force = 0;
+        continue;
+      }
+      const bool was_yielded = seg.state.yielded();
+      seg.v += (seg.contact_force_y - impact::anchorage_force(seg.law, seg.u, seg.v, seg.state)) / seg.mass * dt;
+      seg.u += seg.v * dt;
+      impact::AnchorageState probe = seg.state;
+      seg.anchor_force = impact::anchorage_force(seg.law, seg.u, seg.v, probe);
+      if (!was_yielded && seg.state.yielded())
+        events.push_back({t, "dcp_anchor_yield", w.name,
+                          "segment " + std::to_string(c) + " anchorage past its strength", seg.law.strength});
+      for (size_t o = 0; o < seg.objects.size(); ++o) {
+        btCollisionObject* obj = track_objects[size_t(seg.objects[o])].get();
+        btTransform tr = seg.laid[o];
+        tr.setOrigin(tr.getOrigin() + btVector3(0, seg.u, 0));
+        obj->setWorldTransform(tr);
+        if (obj->getBroadphaseHandle()) dynamics->updateSingleAabb(obj);
+      }
+    }
+  }
+}
+
+double World::Impl::segment_energy() const {
+  double e = 0;
+  // The elastic energy of the impact contacts of the last step.
+  for (const auto& [key, st] : contact_states)
+    if (st.last_step == steps - 1 && st.stiffness > 0) e += 0.5 * st.force * st.force / st.stiffness;
+  for (const Wall& w : walls)
+    for (const Segment& s : w.segments) {
+      const double elastic = s.u - s.state.plastic;
+      e += 0.5 * s.mass * s.v * s.v + 0.5 * s.law.stiffness * elastic * elastic;
+    }
+  return e;
+}
+
+int World::Impl::rigid_index(const btCollisionObject* o) const {
+  for (size_t r = 0; r < rigid.size(); ++r)
+    if (rigid[r].get() == o) return int(r);
+  return -1;
+}
+
+// --- sleepers and DCP walls: contact bookkeeping of this step's impacts ---
+
+void World::Impl::break_sleeper(int index, double force) {
+  Sleeper& s = sleepers[size_t(index)];
+  btCollisionObject* held = track_objects[size_t(s.object)].get();
+  const SleeperSpec& spec = scenario.track.sleepers;
+  btCollisionShape* shape = held->getCollisionShape();
+  const btTransform pose = held->getWorldTransform();
+  // Struck, so in the track window: out of it for good.
+  dynamics->removeCollisionObject(held);
+  track_slots[size_t(s.object)].retired = true;
+  track_slots[size_t(s.object)].in_world = false;
+  const auto pos = std::find(track_by_x0.begin(), track_by_x0.end(), s.object) - track_by_x0.begin();
+  track_in_world.erase(std::remove(track_in_world.begin(), track_in_world.end(), int(pos)), track_in_world.end());
+  // A box's principal inertia.
+  const double m = spec.mass, a = spec.width, b = spec.length, c = spec.height;
+  const btVector3 inertia(m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12);
+  btRigidBody::btRigidBodyConstructionInfo info(m, nullptr, shape, inertia);
+  info.m_startWorldTransform = pose;
+  auto body = std::make_unique<btRigidBody>(info);
+  const MaterialSpec& concrete = scenario.materials.concrete;
+  body->setFriction(concrete.friction);
+  body->setContactStiffnessAndDamping(concrete.stiffness, concrete.damping);
+  body->setUserIndex(int(ObjectKind::sleeper));
+  body->setUserIndex2(index);
+  // Its contacts with the vehicle stay with the impact law, its dents with it.
+  body->setUserPointer(held->getUserPointer());
+  body->setActivationState(DISABLE_DEACTIVATION);
+  dynamics->addRigidBody(body.get(), group::loose, group::loose_mask);
+  s.loose_body = int(loose_sleepers.size());
+  loose_sleepers.push_back(std::move(body));
+  events.push_back({double(steps) * dt, "sleeper_broken", "sleeper_" + std::to_string(index),
+                    "loose body from now on", force});
+}
+
+std::string World::Impl::part_name(const ImpactRecord& r, int* wheel_key) const {
+  *wheel_key = -1;
+  const BodyInfo& info = infos[size_t(r.body)];
+  if (info.role != BodyRole::Wheelset) return info.name;
+  // Which wheel: the side of the wheelset's centre the contact lies on.
+  const int k = rigid[size_t(r.body)]->getUserIndex2();
+  const int side = r.point.y() > states[size_t(r.body)].position.y() ? 0 : 1;
+  *wheel_key = 2 * k + side;
+  return info.name + (side == 0 ? ".left" : ".right");
+}
+
+void World::Impl::process_contacts() {
+  const double t = double(steps) * dt;
+  for (Wall& w : walls) {
+    std::fill(w.segment_force.begin(), w.segment_force.end(), 0.0);
+    w.force = 0;
+  }
+  std::vector<std::pair<int, int>> strikes_now;
+  std::vector<std::pair<int, double>> sleeper_force;  // held sleeper, horizontal force this step
+  for (const ImpactRecord& r : impact_records) {
+    const ImpactTarget& target = *r.target;
+    if (target.kind != ObjectKind::sleeper && target.kind != ObjectKind::dcp) continue;
+    int wheel_key = -1;
+    const std::string who = part_name(r, &wheel_key);
+
+    if (target.kind == ObjectKind::sleeper) {
+      const int si = target.index;
+      Sleeper& s = sleepers[size_t(si)];
+      if (s.loose_body >= 0) continue;  // already broken
+      auto f = std::find_if(sleeper_force.begin(), sleeper_force.end(), [si](const auto& p) { return p.first == si; });
+      if (f == sleeper_force.end()) sleeper_force.push_back({si, 0.0}), f = sleeper_force.end() - 1;
+      f->second = std::hypot(f->second, std::hypot(r.force.x(), r.force.y()));
+      if (wheel_key >= 0) {
+        strikes_now.push_back({wheel_key, si});
+        const bool new_strike = std::find(strikes_active.begin(), strikes_active.end(),
+                                          std::make_pair(wheel_key, si)) == strikes_active.end();
+        if (new_strike) {
+          std::string detail = "sleeper " + std::to_string(si) + " from the track start";
+          if (device_end >= 0) {
+            int count = 0;
+            for (const Sleeper& o : sleepers) count += (o.x > device_end && o.x <= s.x) ? 1 : 0;
+            if (s.x > device_end) detail = "sleeper " + std::to_string(count) + " after the device";
+          }
+          events.push_back({t, "sleeper_strike", who, detail, 0});
+        }
+      }
+      continue;
+    }
+    Wall& w = walls[size_t(target.index)];
+    const int cell = target.cell;
+    const double fy = std::abs(r.force.y());
+    w.segment_force[size_t(cell)] += fy;
+    w.force += fy;
+    auto episode = std::find_if(w.in_contact.begin(), w.in_contact.end(),
+                                [&who](const Wall::Episode& e) { return e.part == who; });
+    if (episode == w.in_contact.end()) {
+      events.push_back({t, "dcp_contact", w.name,
+                        (w.touched ? "contact: " : "first contact: ") + who + ", segment " + std::to_string(cell), 0});
+      w.touched = true;
+      w.in_contact.push_back({who, 0, -1});
+      episode = w.in_contact.end() - 1;
+    } else {
+      episode->quiet_steps = -1;  // touched this step (counted up to 0 below)
+    }
+    // Pushed more along the track than across it or down: the part struck
+    // the wall's end (or a flare's nose) head-on. The event keeps the
+    // episode's largest longitudinal force.
+    const double fx = std::abs(r.force.x());
+    const Vec3 n_abs = r.force.cwiseAbs();
+    if (n_abs.x() > n_abs.y() && n_abs.x() > n_abs.z() && episode->end_strike < 0) {
+      episode->end_strike = int(events.size());
+      char at[40];
+      std::snprintf(at, sizeof at, ", x = %.2f m", r.point.x());
+      events.push_back({t, "dcp_end_strike", w.name, who + ", segment " + std::to_string(cell) + at, fx});
+    }
+    if (episode->end_strike >= 0)
+      events[size_t(episode->end_strike)].value = std::max(events[size_t(episode->end_strike)].value, fx);
+  }
+  strikes_active = std::move(strikes_now);
+  // A held sleeper breaks out of the slab when the horizontal force on it
+  // passes the interface's shear resistance.
+  if (scenario.track.sleepers.breakable)
+    for (const auto& [si, f] : sleeper_force)
+      if (f > scenario.track.sleepers.break_force) break_sleeper(si, f);
+
+  const int quiet_limit = std::max(1, int(std::lround(0.010 / dt)));
+  for (Wall& w : walls) {
+    for (Wall::Episode& e : w.in_contact) ++e.quiet_steps;
+    std::erase_if(w.in_contact, [&](const Wall::Episode& e) { return e.quiet_steps > quiet_limit; });
+  }
+  for (Wall& w : walls) {
+    for (size_t c = 0; c < w.segment_force.size(); ++c) {
+      const double f = w.segment_force[c];
+      w.segment_impulse[c] += f * dt;
+      w.segment_peak_step[c] = std::max(w.segment_peak_step[c], f);
+      std::vector<double>& ring = w.window[c];
+      w.window_sum[c] += f - ring[w.window_pos];
+      ring[w.window_pos] = f;
+      const double mean = std::max(0.0, w.window_sum[c]) / double(ring.size());
+      if (mean > w.segment_peak[c]) w.segment_peak[c] = mean, w.segment_peak_time[c] = t;
+      const Segment& seg = w.segments[c];
+      if (std::abs(seg.anchor_force) > w.anchor_peak[c]) w.anchor_peak[c] = std::abs(seg.anchor_force), w.anchor_peak_time[c] = t;
+      w.displacement_peak[c] = std::max(w.displacement_peak[c], std::abs(seg.u));
+    }
+    if (!w.window.empty()) w.window_pos = (w.window_pos + 1) % w.window.front().size();
+  }
+}
+
+}  // namespace derail

@@ -1,0 +1,116 @@
+// The impact laws (core/src/impact/impact.hpp): crushing contact and DCP
+// anchorage, each against its formula and its physical bounds.
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "../../core/src/impact/impact.hpp"
+
+namespace derail::impact {
+namespace {
+
+constexpr double kFck = 50e6;          // C50/60 [Pa]
+constexpr double kRadius = 0.43;       // study wagon wheel [m]
+constexpr double kWidth = 0.135;       // wheel tread width [m]
+
+double concrete_steel_modulus() { return effective_modulus(210e9, 0.3, 37e9, 0.2); }
+
+TEST(Crushing, EffectiveModulusAndStiffnessFollowTheirFormulas) {
+  const double e = concrete_steel_modulus();
+  EXPECT_NEAR(e, 1.0 / ((1 - 0.09) / 210e9 + (1 - 0.04) / 37e9), 1e-3);
+  EXPECT_DOUBLE_EQ(elastic_stiffness(e, kWidth), std::numbers::pi / 4 * e * kWidth);
+}
+
+TEST(Crushing, AreaGrowsWithDepthAsTheGeometrySays) {
+  const ContactShape edge{ContactShape::Kind::edge, kWidth, 0};
+  const ContactShape rim{ContactShape::Kind::curved_face, kWidth, kRadius};
+  EXPECT_DOUBLE_EQ(contact_area(edge, 0.004), 2 * kWidth * 0.004);
+  EXPECT_DOUBLE_EQ(contact_area(rim, 0.004), 2 * kWidth * std::sqrt(2 * kRadius * 0.004));
+  EXPECT_EQ(contact_area(edge, -0.001), 0.0);
+  EXPECT_TRUE(std::isinf(contact_area({ContactShape::Kind::flat, kWidth, 0}, 0.001)));
+}
+
+// A wheel pressed into a sleeper's edge and let go, as in a drop: the force
+// never exceeds the crushing limit over the contact area, the indentation
+// stays, and the work given back on unloading is less than the work done.
+TEST(Crushing, LoadingPastTheLimitCrushesAndUnloadingGivesBackLess) {
+  const ContactShape edge{ContactShape::Kind::edge, kWidth, 0};
+  const double k = elastic_stiffness(concrete_steel_modulus(), kWidth);
+  CrushingState st;
+  double work_in = 0, work_out = 0, previous_force = 0, previous_depth = 0;
+  const int steps = 2000;
+  for (int i = 1; i <= steps; ++i) {  // load to 10 mm
+    const double d = 0.010 * i / steps;
+    const double f = crushing_force(edge, d, k, kFck, st);
+    EXPECT_LE(f, kFck * contact_area(edge, d) * (1 + 1e-12)) << "at " << d << " m";
+    work_in += 0.5 * (f + previous_force) * (d - previous_depth);
+    previous_force = f, previous_depth = d;
+  }
+  const double peak = previous_force;
+  const double kept = st.permanent;
+  std::printf("[ measured ] edge 10 mm: peak %.0f kN, dent %.3f mm, crushing work %.1f J\n", peak / 1e3,
+              kept * 1e3, st.dissipated);
+  EXPECT_NEAR(peak, kFck * 2 * kWidth * 0.010, 1.0);
+  EXPECT_GT(kept, 0.0099);  // nearly all of it is permanent: the elastic part is hundredths of a mm
+  for (int i = 1; i <= steps; ++i) {  // unload to 0
+    const double d = 0.010 * (steps - i) / steps;
+    const double f = crushing_force(edge, d, k, kFck, st);
+    work_out += 0.5 * (f + previous_force) * (previous_depth - d);
+    previous_force = f, previous_depth = d;
+  }
+  EXPECT_EQ(st.permanent, kept);          // the dent is kept
+  EXPECT_EQ(crushing_force(edge, kept, k, kFck, st), 0.0);  // clear of the dent at its depth
+  EXPECT_LT(work_out, 0.01 * work_in);    // unloading is elastic, far stiffer than crushing
+  // The law counts each crushing increment at its end force, the test by
+  // trapezoids: they differ by at most the peak force times one depth step.
+  EXPECT_NEAR(st.dissipated, work_in - work_out, peak * 0.010 / steps);
+  // Reloading is elastic up to the force it was crushed at.
+  CrushingState again = st;
+  const double f_re = crushing_force(edge, kept + 0.5 * peak / k, k, kFck, again);
+  EXPECT_NEAR(f_re, 0.5 * peak, 1e-6 * peak);
+  EXPECT_EQ(again.permanent, kept);
+}
+
+TEST(Crushing, AFlatFaceStaysElastic) {
+  const ContactShape flat{ContactShape::Kind::flat, kWidth, 0};
+  CrushingState st;
+  EXPECT_DOUBLE_EQ(crushing_force(flat, 0.001, 1e9, kFck, st), 1e6);
+  EXPECT_EQ(st.permanent, 0.0);
+}
+
+// A quasi-static push on a DCP segment: the anchorage's stiffness up to its
+// strength, then yielding, softening to the residual, unloading elastically.
+TEST(Anchorage, QuasiStaticPushGivesTheStiffnessAndYieldsAtTheStrength) {
+  const AnchorageLaw law{23.2e6, 0, 259e3, 50e3, 0.020};
+  AnchorageState st;
+  EXPECT_DOUBLE_EQ(anchorage_force(law, 0.005, 0, st), 23.2e6 * 0.005);
+  EXPECT_FALSE(st.yielded());
+  double peak = 0, at_peak = 0;
+  for (int i = 0; i <= 1000; ++i) {
+    const double u = 0.060 * i / 1000;
+    const double f = anchorage_force(law, u, 0, st);
+    if (f > peak) peak = f, at_peak = u;
+  }
+  std::printf("[ measured ] anchorage: peak %.1f kN at %.2f mm, then %.1f kN at 60 mm\n", peak / 1e3, at_peak * 1e3,
+              anchorage_force(law, 0.060, 0, st) / 1e3);
+  EXPECT_NEAR(peak, law.strength, 0.01 * law.strength);
+  EXPECT_NEAR(at_peak, law.strength / law.stiffness, 1e-4);
+  EXPECT_TRUE(st.yielded());
+  EXPECT_NEAR(anchorage_force(law, 0.060, 0, st), law.residual, 1.0);  // softened to the residual
+  const double plastic = st.plastic;
+  EXPECT_GT(plastic, 0.040);
+  // Unloading is elastic from the permanent set; pulled back it yields
+  // at the residual capacity the other way.
+  EXPECT_NEAR(anchorage_force(law, plastic + 0.001, 0, st), law.stiffness * 0.001, 1.0);
+  EXPECT_NEAR(anchorage_force(law, plastic - 0.010, 0, st), -law.residual, 1.0);
+}
+
+TEST(Anchorage, DampingAddsToTheSpring) {
+  const AnchorageLaw law{23.2e6, 26e3, 259e3, 50e3, 0.020};
+  AnchorageState st;
+  EXPECT_DOUBLE_EQ(anchorage_force(law, 0.001, 0.5, st), 23.2e6 * 0.001 + 26e3 * 0.5);
+}
+
+}  // namespace
+}  // namespace derail::impact
