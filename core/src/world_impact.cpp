@@ -435,6 +435,13 @@ void World::Impl::process_contacts() {
     for (const auto& [si, f] : sleeper_force)
       if (f > scenario.track.sleepers.break_force) break_sleeper(si, f);
 
+  end_wall_step(t);
+}
+
+// After either contact bookkeeping: wall contact episodes age (one ends
+// after 10 ms without contact), and each load cell's impulse, peaks and
+// 1 ms window take this step's forces.
+void World::Impl::end_wall_step(double t) {
   const int quiet_limit = std::max(1, int(std::lround(0.010 / dt)));
   for (Wall& w : walls) {
     for (Wall::Episode& e : w.in_contact) ++e.quiet_steps;

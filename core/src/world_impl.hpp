@@ -355,6 +355,7 @@ struct World::Impl {
   void update_hand_over();
   void process_contacts();         // impact_law crushing (world_impact.cpp)
   void process_solver_contacts();  // impact_law bullet
+  void end_wall_step(double t);    // after either
   // Track objects (track_window.cpp).
   void add_track_object(std::unique_ptr<btCollisionObject> obj, int grp);
   void index_track_objects();  // after the track is built

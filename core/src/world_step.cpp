@@ -630,23 +630,7 @@ void World::Impl::process_solver_contacts() {
     else if (++s.quiet_steps > quiet_limit) s.strike_impulse = 0, s.quiet_steps = 0;
     return s.strike_impulse == 0;
   });
-  for (Wall& w : walls) {
-    for (Wall::Episode& e : w.in_contact) ++e.quiet_steps;
-    std::erase_if(w.in_contact, [&](const Wall::Episode& e) { return e.quiet_steps > quiet_limit; });
-  }
-  for (Wall& w : walls) {
-    for (size_t c = 0; c < w.segment_force.size(); ++c) {
-      const double f = w.segment_force[c];
-      w.segment_impulse[c] += f * dt;
-      w.segment_peak_step[c] = std::max(w.segment_peak_step[c], f);
-      std::vector<double>& ring = w.window[c];
-      w.window_sum[c] += f - ring[w.window_pos];
-      ring[w.window_pos] = f;
-      const double mean = std::max(0.0, w.window_sum[c]) / double(ring.size());
-      if (mean > w.segment_peak[c]) w.segment_peak[c] = mean, w.segment_peak_time[c] = t;
-    }
-    if (!w.window.empty()) w.window_pos = (w.window_pos + 1) % w.window.front().size();
-  }
+  end_wall_step(t);
 }
 
 // --- energy and accessors ---
