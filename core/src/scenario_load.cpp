@@ -565,6 +565,7 @@ void serialize(A& a, MaterialSpec& x) {
   a.quantity("strength", x.strength, dim::pressure);
   a.quantity("confinement", x.confinement, dim::none);
   a.quantity("density", x.density, dim::density);
+  a.quantity("restitution", x.restitution, dim::none);
 }
 
 template <class A>
@@ -619,6 +620,7 @@ void serialize(A& a, ContainmentSpec& x) {
   a.quantity("load_cell_length", x.load_cell_length, dim::length);
   a.optional_quantity("stiffness", x.stiffness, dim::stiffness);
   a.mapping("anchorage", x.anchorage);
+  a.optional_quantity("joint_stiffness", x.joint_stiffness, dim::stiffness);
   a.optional_mapping("entry_flare", x.entry_flare);
   a.optional_mapping("exit_flare", x.exit_flare);
 }
@@ -1356,6 +1358,7 @@ void validate_derailment(const Scenario& s, const Validator& v, double vehicle_f
     v.range(p + ".strength", ms->strength, dim::pressure, 1e5, true, 1e10, true);
     v.range(p + ".confinement", ms->confinement, dim::none, 1.0, false, 10.0, false);
     v.range(p + ".density", ms->density, dim::density, 100.0, true, 30000.0, true);
+    v.range(p + ".restitution", ms->restitution, dim::none, 0.0, true, 1.0, false);
   }
 
   if (const auto& d = s.derailment_device) {
@@ -1410,6 +1413,7 @@ void validate_derailment(const Scenario& s, const Validator& v, double vehicle_f
     v.positive(p + ".anchorage.strength", an.strength, dim::force);
     v.range(p + ".anchorage.residual", an.residual, dim::force, 0.0, false, an.strength, false);
     v.positive(p + ".anchorage.softening", an.softening, dim::length);
+    if (c.joint_stiffness) v.non_negative(p + ".joint_stiffness", *c.joint_stiffness, dim::stiffness);
     // Flares: within the wall, and the wall at least 0.1 m thick at its tip
     // (a type 1 wall is set back on both faces).
     const double flared =

@@ -494,6 +494,14 @@ void World::Impl::build_containment() {
       }
       const AnchorageSpec& an = c.anchorage;
       for (Segment& seg : w.segments) seg.law = {an.stiffness, an.damping, an.strength, an.residual, an.softening};
+      // Neighbouring cells are one concrete beam: the shear stiffness of a
+      // fixed-guided span between their centres, bending across the track.
+      for (size_t k = 0; k + 1 < w.segments.size(); ++k) {
+        const double pitch = (w.cell_x[k + 2] - w.cell_x[k]) / 2;
+        const double inertia = h * c.width * c.width * c.width / 12;
+        w.segments[k].joint_stiffness = c.joint_stiffness.value_or(
+            12 * scenario.materials.concrete.youngs_modulus * inertia / (pitch * pitch * pitch));
+      }
       w.anchor_peak.assign(cells, 0.0);
       w.anchor_peak_time.assign(cells, 0.0);
       w.displacement_peak.assign(cells, 0.0);

@@ -219,6 +219,12 @@ void World::Impl::apply_impacts() {
         cs.width);
     const double k = std::min(k_material, mu_stability / (inv_m * sharing));
 
+    // The sliding velocity of the part on the target at the point.
+    Vec3 v_rel = ps.velocity + ps.angular_velocity.cross(arm);
+    if (loose)
+      v_rel -= to_eigen(loose->getVelocityInLocalPoint(to_bt(point) - loose->getCenterOfMassPosition()));
+    if (seg) v_rel.y() -= seg->v;
+
     // This part's contact state on this target. A contact keeps the shape
     // it began with while it lasts (a part sliding on carries its groove
     // along); a new one near an old dent finds it, elsewhere fresh material.
@@ -231,22 +237,34 @@ void World::Impl::apply_impacts() {
       st.dent_local = local;
       st.shape = cs;
       st.pressure = pressure;
+      // A contact is seen at most one step's approach after it began. One
+      // found deeper did not form by approach along its normal: the part
+      // was carried into the object sideways (a DCP segment pushed back
+      // past its neighbour's face, a feature switch in the narrow phase).
+      // The overlap it was found with is taken as already crushed, so that
+      // no elastic energy appears from nothing.
+      const double approach = std::max(0.0, -v_rel.dot(normal)) * dt;
+      st.crush.permanent = std::max(st.crush.permanent, depth - approach);
     }
     st.last_step = steps;
     const double dissipated_before = st.crush.dissipated;
-    const double fn = impact::crushing_force(cs, depth, k, pressure, st.crush);
-    st.force = fn;
+    const double spring = impact::crushing_force(cs, depth, k, pressure, st.crush);
     st.stiffness = k;
+    st.depth = depth;
+    st.separating = v_rel.dot(normal);
+    st.inverse_mass = inv_m;
+    st.force = 0;
     target.deepest_dent = std::max(target.deepest_dent, st.crush.permanent);
     target.crushing_energy += st.crush.dissipated - dissipated_before;
-    if (!(fn > 0)) continue;
+    if (!(spring > 0)) continue;
+    // The elastic branch is damped to the material's restitution; the
+    // total stays between zero (no pull) and the crushing limit.
+    const double damping = 2 * impact::damping_ratio(tm.restitution) * std::sqrt(k / inv_m);
+    const double fn = std::clamp(spring - damping * v_rel.dot(normal), 0.0, pressure * impact::contact_area(cs, depth));
+    st.force = fn;
 
     // Coulomb friction against the sliding at the point, no more than what
     // stops the sliding within this step (explicit friction stays stable).
-    Vec3 v_rel = ps.velocity + ps.angular_velocity.cross(arm);
-    if (loose)
-      v_rel -= to_eigen(loose->getVelocityInLocalPoint(to_bt(point) - loose->getCenterOfMassPosition()));
-    if (seg) v_rel.y() -= seg->v;
     const Vec3 vt = v_rel - v_rel.dot(normal) * normal;
     Vec3 force = fn * normal;
     if (const double speed = vt.norm(); speed > 1e-9) {
@@ -266,25 +284,51 @@ void World::Impl::apply_impacts() {
   move_segments();
 }
 
-// Each DCP segment moves across the track on its anchorage (semi-implicit
-// Euler on the contact force of this step), carrying its boxes.
+// Each DCP segment moves across the track on its anchorage, carrying its
+// boxes, and pulls its neighbours through the wall's joint stiffness. The
+// anchorage (soft, and the one that yields) is explicit; the joints, as
+// stiff as the concrete beam, are implicit: a tridiagonal solve per wall
+// (backward Euler on them, stable at any step).
 void World::Impl::move_segments() {
   const double t = double(steps) * dt;
   for (Wall& w : walls) {
-    for (size_t c = 0; c < w.segments.size(); ++c) {
+    const size_t n = w.segments.size();
+    bool moving = false;
+    for (const Segment& s : w.segments) moving = moving || s.contact_force_y != 0 || s.u != 0 || s.v != 0;
+    if (!moving) {
+      for (Segment& s : w.segments) s.anchor_force = 0;
+      continue;
+    }
+    // (m/dt + dt K) v' = m/dt v + F_contact - F_anchorage - K u, K the joints.
+    std::vector<double> diag(n), upper(n, 0.0), rhs(n);
+    for (size_t c = 0; c < n; ++c) {
       Segment& seg = w.segments[c];
-      if (seg.contact_force_y == 0 && seg.u == 0 && seg.v == 0) {
-        seg.anchor_force = 0;
-        continue;
-      }
       const bool was_yielded = seg.state.yielded();
-      seg.v += (seg.contact_force_y - impact::anchorage_force(seg.law, seg.u, seg.v, seg.state)) / seg.mass * dt;
-      seg.u += seg.v * dt;
-      impact::AnchorageState probe = seg.state;
-      seg.anchor_force = impact::anchorage_force(seg.law, seg.u, seg.v, probe);
+      const double anchorage = impact::anchorage_force(seg.law, seg.u, seg.v, seg.state);
       if (!was_yielded && seg.state.yielded())
         events.push_back({t, "dcp_anchor_yield", w.name,
                           "segment " + std::to_string(c) + " anchorage past its strength", seg.law.strength});
+      diag[c] = seg.mass / dt;
+      rhs[c] = seg.mass / dt * seg.v + seg.contact_force_y - anchorage;
+    }
+    for (size_t c = 0; c + 1 < n; ++c) {
+      const double k = w.segments[c].joint_stiffness;
+      const double stretch = w.segments[c].u - w.segments[c + 1].u;
+      diag[c] += dt * k, diag[c + 1] += dt * k, upper[c] = -dt * k;
+      rhs[c] -= k * stretch, rhs[c + 1] += k * stretch;
+    }
+    // Thomas algorithm (the matrix is symmetric and diagonally dominant).
+    for (size_t c = 1; c < n; ++c) {
+      const double f = upper[c - 1] / diag[c - 1];
+      diag[c] -= f * upper[c - 1];
+      rhs[c] -= f * rhs[c - 1];
+    }
+    for (size_t c = n; c-- > 0;)
+      w.segments[c].v = (rhs[c] - (c + 1 < n ? upper[c] * w.segments[c + 1].v : 0.0)) / diag[c];
+    for (Segment& seg : w.segments) {
+      seg.u += seg.v * dt;
+      impact::AnchorageState probe = seg.state;
+      seg.anchor_force = impact::anchorage_force(seg.law, seg.u, seg.v, probe);
       for (size_t o = 0; o < seg.objects.size(); ++o) {
         btCollisionObject* obj = track_objects[size_t(seg.objects[o])].get();
         btTransform tr = seg.laid[o];
@@ -298,13 +342,26 @@ void World::Impl::move_segments() {
 
 double World::Impl::segment_energy() const {
   double e = 0;
-  // The elastic energy of the impact contacts of the last step.
-  for (const auto& [key, st] : contact_states)
-    if (st.last_step == steps - 1 && st.stiffness > 0) e += 0.5 * st.force * st.force / st.stiffness;
+  // The elastic energy of the impact contacts of the last step, at the
+  // depth the step ended with (its force changed the approach speed, which
+  // then moved the part: semi-implicit Euler), not the depth it began with.
+  for (const auto& [key, st] : contact_states) {
+    if (st.last_step != steps - 1 || st.stiffness <= 0) continue;
+    const double separating = st.separating + st.force * st.inverse_mass * dt;
+    const double depth = st.depth - separating * dt;
+    const double elastic = std::clamp(depth - st.crush.permanent, 0.0,
+                                      st.pressure * impact::contact_area(st.shape, depth) / st.stiffness);
+    e += 0.5 * st.stiffness * elastic * elastic;
+  }
   for (const Wall& w : walls)
     for (const Segment& s : w.segments) {
       const double elastic = s.u - s.state.plastic;
       e += 0.5 * s.mass * s.v * s.v + 0.5 * s.law.stiffness * elastic * elastic;
+    }
+  for (const Wall& w : walls)
+    for (size_t c = 0; c + 1 < w.segments.size(); ++c) {
+      const double stretch = w.segments[c].u - w.segments[c + 1].u;
+      e += 0.5 * w.segments[c].joint_stiffness * stretch * stretch;
     }
   return e;
 }

@@ -93,7 +93,9 @@ struct ContactState {
   Vec3 dent_local = Vec3::Zero();  // where the dent is, in the target's frame
   impact::ContactShape shape;      // as the contact began
   double pressure = 0;             // [Pa] its crushing limit
-  double force = 0, stiffness = 0; // [N], [N/m] of the last step (its elastic energy)
+  // The last step's contact, for its elastic energy at the step's end.
+  double depth = 0, separating = 0, inverse_mass = 0;  // [m], [m/s] at the step's start, [1/kg]
+  double force = 0, stiffness = 0;                     // [N] the total normal force, [N/m]
   long last_step = -1;
 };
 
@@ -127,6 +129,7 @@ struct Segment {
   double u = 0, v = 0;              // lateral displacement [m] and velocity [m/s]
   double contact_force_y = 0;       // on the segment this step [N]
   double anchor_force = 0;          // in the anchorage this step [N], restoring
+  double joint_stiffness = 0;       // [N/m] to the next segment of the wall (0: the last)
 };
 
 // A DCP wall and its load cells.

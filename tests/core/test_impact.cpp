@@ -112,5 +112,21 @@ TEST(Anchorage, DampingAddsToTheSpring) {
   EXPECT_DOUBLE_EQ(anchorage_force(law, 0.001, 0.5, st), 23.2e6 * 0.001 + 26e3 * 0.5);
 }
 
+TEST(Crushing, DampingRatioGivesTheRestitution) {
+  // A mass meeting a linear spring-damper at 1 m/s, damped by the ratio
+  // for e = 0.8, leaves it (spring back at its free length) at 0.8 m/s.
+  // Small steps: this checks the formula, not the world's integration.
+  const double m = 1000, k = 1e8, zeta = damping_ratio(0.8);
+  EXPECT_NEAR(zeta, 0.0709, 1e-4);
+  const double c = 2 * zeta * std::sqrt(k * m), h = 1e-7;
+  double x = 0, v = -1;  // x < 0: in contact
+  do {
+    v += -(k * x + c * v) / m * h;
+    x += v * h;
+  } while (x < 0);
+  EXPECT_NEAR(v, 0.8, 2e-3);
+  EXPECT_DOUBLE_EQ(damping_ratio(1.0), 0.0);
+}
+
 }  // namespace
 }  // namespace derail::impact

@@ -249,6 +249,7 @@ Numbers AllNumbers(const Scenario& s) {
     n.emplace_back(key + ".poisson_ratio", ms->poisson_ratio);
     n.emplace_back(key + ".strength", ms->strength);
     n.emplace_back(key + ".confinement", ms->confinement);
+    n.emplace_back(key + ".restitution", ms->restitution);
     n.emplace_back(key + ".density", ms->density);
   }
   if (const auto& d = s.derailment_device) {
@@ -277,6 +278,7 @@ Numbers AllNumbers(const Scenario& s) {
     n.emplace_back(key + ".width", dcp.width);
     n.emplace_back(key + ".load_cell_length", dcp.load_cell_length);
     n.emplace_back(key + ".stiffness", dcp.stiffness.value_or(none));
+    n.emplace_back(key + ".joint_stiffness", dcp.joint_stiffness.value_or(none));
     n.emplace_back(key + ".anchorage.stiffness", dcp.anchorage.stiffness);
     n.emplace_back(key + ".anchorage.damping", dcp.anchorage.damping);
     n.emplace_back(key + ".anchorage.strength", dcp.anchorage.strength);
@@ -1181,11 +1183,12 @@ vehicle:
   initial_lateral_velocity: -0.1 m/s
 materials:
   concrete: {stiffness: 400 kN/mm, damping: 300 kN*s/m, friction: 0.55, youngs_modulus: 36 GPa,
-             poisson_ratio: 0.18, strength: 45 MPa, confinement: 2.5, density: 2400 kg/m^3}
+             poisson_ratio: 0.18, strength: 45 MPa, confinement: 2.5, density: 2400 kg/m^3,
+             restitution: 0.7}
   slab_concrete: {stiffness: 450 kN/mm, damping: 350 kN*s/m, friction: 0.5, youngs_modulus: 31 GPa,
-                  poisson_ratio: 0.21, strength: 25 MPa, confinement: 2, density: 2350 kg/m^3}
+                  poisson_ratio: 0.21, strength: 25 MPa, confinement: 2, density: 2350 kg/m^3, restitution: 0.6}
   steel: {stiffness: 1500 kN/mm, damping: 400 kN*s/m, friction: 0.25, youngs_modulus: 205 GPa,
-          poisson_ratio: 0.29, strength: 600 MPa, confinement: 2.8, density: 7800 kg/m^3}
+          poisson_ratio: 0.29, strength: 600 MPa, confinement: 2.8, density: 7800 kg/m^3, restitution: 0.5}
 derailment_device:
   position: 40 m
   side: right
@@ -1203,7 +1206,7 @@ derailment_device:
   guide_max_force: 250 kN
 containment:
   - {type: 2, side: left, start: 45 m, end: 90 m, offset: 1.1 m, height: 0.3 m, width: 0.35 m,
-     load_cell_length: 4 m, stiffness: 300 kN/mm,
+     load_cell_length: 4 m, stiffness: 300 kN/mm, joint_stiffness: 80 kN/mm,
      anchorage: {stiffness: 30 kN/mm, damping: 20 kN*s/m, strength: 300 kN, residual: 60 kN, softening: 25 mm}}
 instruments:
   - {name: probe, type: tracker, body: bogie_2, point: {x: 1 m, y: -0.5 m, z: 0.25 m}}

@@ -114,6 +114,7 @@ struct MaterialSpec {
   double strength = 0;             // [Pa] concrete: f_ck; steel: yield strength
   double confinement = 1;          // limit pressure on a face / strength
   double density = 0;              // [kg/m^3]
+  double restitution = 1;          // impact law: of an elastic impact (the elastic branch's damping)
 };
 
 // Defaults (docs/model.md "Impacts" gives the sources):
@@ -121,14 +122,16 @@ struct MaterialSpec {
 // (3.1.3(4)), confinement 3.0 (6.7, the bound of a partially loaded area),
 // 2500 kg/m^3 reinforced (EN 1991-1-1 Table A.1); steel 210 GPa, nu 0.3,
 // yield 500 MPa (the low end for rail and wheel steels), confinement 3.0
-// (Tabor: indentation hardness of a metal ~ 3 x yield).
+// (Tabor: indentation hardness of a metal ~ 3 x yield). Restitution 0.8 of
+// an elastic impact, as in the train-into-wall model of DZSF Report 53
+// (sflabbe/railway-impact-simulator; assumption for both materials).
 struct MaterialsSpec {
   // Sleepers and DCP blocks: C50/60.
-  MaterialSpec concrete{5e8, 4e5, 0.6, 37e9, 0.2, 50e6, 3.0, 2500};
+  MaterialSpec concrete{5e8, 4e5, 0.6, 37e9, 0.2, 50e6, 3.0, 2500, 0.8};
   // Slab and side barriers: C30/37.
-  MaterialSpec slab_concrete{5e8, 4e5, 0.6, 33e9, 0.2, 30e6, 3.0, 2500};
+  MaterialSpec slab_concrete{5e8, 4e5, 0.6, 33e9, 0.2, 30e6, 3.0, 2500, 0.8};
   // Vehicle parts, rails, fasteners, derailment device.
-  MaterialSpec steel{2e9, 5e5, 0.3, 210e9, 0.3, 500e6, 3.0, 7850};
+  MaterialSpec steel{2e9, 5e5, 0.3, 210e9, 0.3, 500e6, 3.0, 7850, 0.8};
 };
 
 // The derailment device of the study's field tests (DESIGN.md): a ramp on
@@ -195,6 +198,10 @@ struct ContainmentSpec {
   double load_cell_length = 5.0;   // [m] the wall is instrumented in segments this long
   std::optional<double> stiffness; // [N/m] impact_law bullet: contact stiffness; default materials.concrete
   AnchorageSpec anchorage;         // impact_law crushing
+  // [N/m] impact_law crushing: shear stiffness between neighbouring load
+  // cells (the wall is one beam); absent: 12 E I / L^3 of the wall's section
+  // (E of materials.concrete, I = height x width^3 / 12, L the cells' pitch).
+  std::optional<double> joint_stiffness;
   std::optional<FlareSpec> entry_flare;  // at `start`; absent: a blunt end
   std::optional<FlareSpec> exit_flare;   // at `end`
 

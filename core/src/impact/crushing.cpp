@@ -24,6 +24,11 @@ double elastic_stiffness(double effective_modulus, double width) {
   return std::numbers::pi / 4 * effective_modulus * width;
 }
 
+double damping_ratio(double restitution) {
+  const double l = std::log(restitution);
+  return -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
+}
+
 double crushing_force(const ContactShape& shape, double depth, double stiffness, double pressure,
                       CrushingState& state) {
   const double elastic = stiffness * (depth - state.permanent);

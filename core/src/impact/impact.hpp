@@ -12,7 +12,8 @@
 //    material's strength, confined on a face) over a contact area that
 //    grows with the indentation (an edge, or a curved steel face; a flat
 //    face pressed flat onto a face stays elastic),
-//    permanent indentation, elastic unloading;
+//    permanent indentation, elastic unloading, the elastic branch damped
+//    to a coefficient of restitution;
 //  - the anchorage law of a DCP segment (anchorage.cpp): elastic up to its
 //    strength, then softening to a residual, unloading elastically.
 // docs/model.md ("Impacts") gives the equations and the defaults' sources.
@@ -57,6 +58,10 @@ struct CrushingState {
 // falls to zero at depth = permanent (stiffer than loading: energy is lost).
 double crushing_force(const ContactShape& shape, double depth, double stiffness, double pressure,
                       CrushingState& state);
+
+// Damping ratio of a linear spring-damper contact that rebounds with the
+// coefficient of restitution e: zeta = -ln e / sqrt(pi^2 + ln^2 e).
+double damping_ratio(double restitution);
 
 // Bilinear anchorage with a residual: F = k (u - u_p) up to the capacity,
 // which starts at `strength` and, as plastic displacement accumulates, falls

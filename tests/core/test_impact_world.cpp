@@ -1,0 +1,71 @@
+// The impact law in the world (simulation.impact_law: crushing, issue 14):
+// the energy bound in every shipped derailment scenario, and a DCP wall
+// that is one beam, so that a wheel's blow is shared by its load cells.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "derail/run.hpp"
+#include "derail/world.hpp"
+#include "test_support.hpp"
+
+namespace derail {
+namespace {
+
+TEST(ImpactWorld, EnergyNeverRisesInAnyShippedDerailment) {
+  // Wheels, axles and frames crushing sleepers, slab, walls and clamps, the
+  // walls' segments on their anchorages, sleepers breaking out: no 1 ms
+  // sample gains more than 1 % of the mechanical energy.
+  std::vector<std::string> files;
+  for (const auto& f : std::filesystem::directory_iterator(std::string(DERAIL_SOURCE_DIR) + "/scenarios"))
+    if (f.path().extension() == ".yaml" && f.path().filename().string().find("straight") == std::string::npos)
+      files.push_back(f.path().filename().string());
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 9u);
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    const Scenario sc = test::load(file, {{"simulation.impact_law", "crushing"}});
+    World w(sc);
+    const test::EnergyRise rise = test::worst_energy_rise(w, std::min(2.5, sc.simulation.duration));
+    EXPECT_LT(rise.worst, 0.01) << "at t = " << rise.time << " s";
+  }
+}
+
+std::vector<LoadCell> dcp1_cells(const std::string& joint_stiffness) {
+  std::vector<Override> o = {{"simulation.impact_law", "crushing"}, {"simulation.duration", "0.8 s"}};
+  if (!joint_stiffness.empty()) o.push_back({"containment[0].joint_stiffness", joint_stiffness});
+  World w(test::load("wagon-52kmh-dcp1.yaml", o));
+  while (w.time() < 0.8 - 1e-9) w.step();
+  return w.load_cells();
+}
+
+TEST(ImpactWorld, AContinuousWallSharesTheBlowAmongItsCells) {
+  // The leading wheelset strikes the type 1 wall at ~0.3 s. As independent
+  // blocks (joint stiffness 0) the struck cell alone carries the blow and
+  // its anchorage yields; as one beam (the default, 12 E I / L^3 of the
+  // wall's section) its neighbours move with it and the largest anchorage
+  // force is lower.
+  const std::vector<LoadCell> blocks = dcp1_cells("0 N/m");
+  const std::vector<LoadCell> beam = dcp1_cells("");
+  auto worst = [](const std::vector<LoadCell>& cells) {
+    return *std::max_element(cells.begin(), cells.end(),
+                             [](const LoadCell& a, const LoadCell& b) { return a.peak < b.peak; });
+  };
+  const LoadCell hit_blocks = worst(blocks), hit_beam = worst(beam);
+  ASSERT_GT(hit_blocks.peak, 0.0);
+  EXPECT_LT(hit_beam.peak, 0.8 * hit_blocks.peak);
+  // Neighbours of the struck cell: still as blocks, displaced in the beam.
+  auto neighbour_travel = [](const std::vector<LoadCell>& cells, const LoadCell& hit) {
+    double d = 0;
+    for (const LoadCell& c : cells)
+      if (c.wall == hit.wall && std::abs(c.segment - hit.segment) == 1) d = std::max(d, c.peak_displacement);
+    return d;
+  };
+  EXPECT_GT(neighbour_travel(beam, hit_beam), 0.2 * hit_beam.peak_displacement);
+}
+
+}  // namespace
+}  // namespace derail

@@ -1,0 +1,24 @@
+# expect: <file>:24:56: containment[0].joint_stiffness: -5e+06 N/m is out of range (expected joint_stiffness >= 0 N/m)
+# A DCP wall whose joints pull the wrong way.
+name: corpus-base
+simulation:
+  duration: 1 s
+track:
+  rail:
+    profile: ../../../assets/profiles/60E1_1in40.prr
+vehicle:
+  speed: 10 m/s
+  bogie:
+    wheelbase: 1.8 m
+    frame:
+      mass: 1900 kg
+      inertia: {ixx: 1500 kg*m^2, iyy: 1100 kg*m^2, izz: 2500 kg*m^2}
+    primary:
+      coils:
+        - {stiffness: 1 MN/m}
+  wheelset:
+    mass: 1200 kg
+    inertia: {ixx: 700 kg*m^2, iyy: 120 kg*m^2, izz: 700 kg*m^2}
+    profile: ../../../assets/profiles/S1002.prw
+containment:
+  - {type: 1, start: 30 m, end: 90 m, joint_stiffness: -5 kN/mm}
