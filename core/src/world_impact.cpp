@@ -418,6 +418,54 @@ std::string World::Impl::part_name(const ImpactRecord& r, int* wheel_key) const 
   return info.name + (side == 0 ? ".left" : ".right");
 }
 
+// A wheel on a held sleeper this step: a sleeper_strike event when it was
+// not on it the step before (either contact bookkeeping).
+void World::Impl::note_sleeper_strike(double t, int wheel_key, int si, const std::string& who,
+                                      std::vector<std::pair<int, int>>& strikes_now) {
+  strikes_now.push_back({wheel_key, si});
+  if (std::find(strikes_active.begin(), strikes_active.end(), std::make_pair(wheel_key, si)) != strikes_active.end())
+    return;
+  const Sleeper& s = sleepers[size_t(si)];
+  std::string detail = "sleeper " + std::to_string(si) + " from the track start";
+  if (device_end >= 0 && s.x > device_end) {
+    int count = 0;
+    for (const Sleeper& o : sleepers) count += (o.x > device_end && o.x <= s.x) ? 1 : 0;
+    detail = "sleeper " + std::to_string(count) + " after the device";
+  }
+  events.push_back({t, "sleeper_strike", who, detail, 0});
+}
+
+// A part pressing on load cell `cell` of wall `w` this step with lateral
+// force fy and longitudinal fx (either contact bookkeeping): the cell's
+// force, the part's contact episode (a dcp_contact event when it begins)
+// and, when it pushes the wall more along the track than across it or down
+// (`head_on`: it struck the wall's end or a flare's nose), a dcp_end_strike
+// event that keeps the episode's largest longitudinal force.
+void World::Impl::note_wall_contact(double t, Wall& w, int cell, const std::string& who, double fy, double fx,
+                                    bool head_on, double x) {
+  w.segment_force[size_t(cell)] += fy;
+  w.force += fy;
+  auto episode = std::find_if(w.in_contact.begin(), w.in_contact.end(),
+                              [&who](const Wall::Episode& e) { return e.part == who; });
+  if (episode == w.in_contact.end()) {
+    events.push_back({t, "dcp_contact", w.name,
+                      (w.touched ? "contact: " : "first contact: ") + who + ", segment " + std::to_string(cell), 0});
+    w.touched = true;
+    w.in_contact.push_back({who, 0, -1});
+    episode = w.in_contact.end() - 1;
+  } else {
+    episode->quiet_steps = -1;  // touched this step (counted up to 0 in end_wall_step)
+  }
+  if (head_on && episode->end_strike < 0) {
+    episode->end_strike = int(events.size());
+    char at[40];
+    std::snprintf(at, sizeof at, ", x = %.2f m", x);
+    events.push_back({t, "dcp_end_strike", w.name, who + ", segment " + std::to_string(cell) + at, fx});
+  }
+  if (episode->end_strike >= 0)
+    events[size_t(episode->end_strike)].value = std::max(events[size_t(episode->end_strike)].value, fx);
+}
+
 void World::Impl::process_contacts() {
   const double t = double(steps) * dt;
   for (Wall& w : walls) {
@@ -434,56 +482,16 @@ void World::Impl::process_contacts() {
 
     if (target.kind == ObjectKind::sleeper) {
       const int si = target.index;
-      Sleeper& s = sleepers[size_t(si)];
-      if (s.loose_body >= 0) continue;  // already broken
+      if (sleepers[size_t(si)].loose_body >= 0) continue;  // already broken
       auto f = std::find_if(sleeper_force.begin(), sleeper_force.end(), [si](const auto& p) { return p.first == si; });
       if (f == sleeper_force.end()) sleeper_force.push_back({si, 0.0}), f = sleeper_force.end() - 1;
       f->second = std::hypot(f->second, std::hypot(r.force.x(), r.force.y()));
-      if (wheel_key >= 0) {
-        strikes_now.push_back({wheel_key, si});
-        const bool new_strike = std::find(strikes_active.begin(), strikes_active.end(),
-                                          std::make_pair(wheel_key, si)) == strikes_active.end();
-        if (new_strike) {
-          std::string detail = "sleeper " + std::to_string(si) + " from the track start";
-          if (device_end >= 0) {
-            int count = 0;
-            for (const Sleeper& o : sleepers) count += (o.x > device_end && o.x <= s.x) ? 1 : 0;
-            if (s.x > device_end) detail = "sleeper " + std::to_string(count) + " after the device";
-          }
-          events.push_back({t, "sleeper_strike", who, detail, 0});
-        }
-      }
+      if (wheel_key >= 0) note_sleeper_strike(t, wheel_key, si, who, strikes_now);
       continue;
     }
-    Wall& w = walls[size_t(target.index)];
-    const int cell = target.cell;
-    const double fy = std::abs(r.force.y());
-    w.segment_force[size_t(cell)] += fy;
-    w.force += fy;
-    auto episode = std::find_if(w.in_contact.begin(), w.in_contact.end(),
-                                [&who](const Wall::Episode& e) { return e.part == who; });
-    if (episode == w.in_contact.end()) {
-      events.push_back({t, "dcp_contact", w.name,
-                        (w.touched ? "contact: " : "first contact: ") + who + ", segment " + std::to_string(cell), 0});
-      w.touched = true;
-      w.in_contact.push_back({who, 0, -1});
-      episode = w.in_contact.end() - 1;
-    } else {
-      episode->quiet_steps = -1;  // touched this step (counted up to 0 below)
-    }
-    // Pushed more along the track than across it or down: the part struck
-    // the wall's end (or a flare's nose) head-on. The event keeps the
-    // episode's largest longitudinal force.
-    const double fx = std::abs(r.force.x());
     const Vec3 n_abs = r.force.cwiseAbs();
-    if (n_abs.x() > n_abs.y() && n_abs.x() > n_abs.z() && episode->end_strike < 0) {
-      episode->end_strike = int(events.size());
-      char at[40];
-      std::snprintf(at, sizeof at, ", x = %.2f m", r.point.x());
-      events.push_back({t, "dcp_end_strike", w.name, who + ", segment " + std::to_string(cell) + at, fx});
-    }
-    if (episode->end_strike >= 0)
-      events[size_t(episode->end_strike)].value = std::max(events[size_t(episode->end_strike)].value, fx);
+    note_wall_contact(t, walls[size_t(target.index)], target.cell, who, n_abs.y(), n_abs.x(),
+                      n_abs.x() > n_abs.y() && n_abs.x() > n_abs.z(), r.point.x());
   }
   strikes_active = std::move(strikes_now);
   // A held sleeper breaks out of the slab when the horizontal force on it

@@ -364,6 +364,10 @@ struct World::Impl {
   void index_track_objects();  // after the track is built
   void update_track_window();  // every kTrackWindowEvery steps
   void break_sleeper(int index, double force);
+  void note_sleeper_strike(double t, int wheel_key, int si, const std::string& who,
+                           std::vector<std::pair<int, int>>& strikes_now);
+  void note_wall_contact(double t, Wall& w, int cell, const std::string& who, double fy, double fx, bool head_on,
+                         double x);
   // Impacts (world_impact.cpp).
   static bool impact_pair(const btCollisionObject* a, const btCollisionObject* b);
   ImpactTarget& add_impact_target(btCollisionObject& obj, const MaterialSpec& material, ObjectKind kind, int index);

@@ -567,20 +567,7 @@ void World::Impl::process_solver_contacts() {
       struck.push_back(si);
       if (s.strike_impulse == 0) pending.push_back(si);
       s.strike_impulse += std::hypot(impulse.x(), impulse.y());
-      if (wheel_key >= 0) {
-        strikes_now.push_back({wheel_key, si});
-        const bool new_strike = std::find(strikes_active.begin(), strikes_active.end(),
-                                          std::make_pair(wheel_key, si)) == strikes_active.end();
-        if (new_strike) {
-          std::string detail = "sleeper " + std::to_string(si) + " from the track start";
-          if (device_end >= 0) {
-            int count = 0;
-            for (const Sleeper& o : sleepers) count += (o.x > device_end && o.x <= s.x) ? 1 : 0;
-            if (s.x > device_end) detail = "sleeper " + std::to_string(count) + " after the device";
-          }
-          events.push_back({t, "sleeper_strike", who, detail, 0});
-        }
-      }
+      if (wheel_key >= 0) note_sleeper_strike(t, wheel_key, si, who, strikes_now);
       if (scenario.track.sleepers.breakable && s.strike_impulse > scenario.track.sleepers.break_impulse)
         break_sleeper(si, s.strike_impulse);
     } else {
@@ -589,34 +576,10 @@ void World::Impl::process_solver_contacts() {
       const int cell = std::clamp(int(std::upper_bound(w.cell_x.begin(), w.cell_x.end(), point.x()) -
                                       w.cell_x.begin()) - 1,
                                   0, int(w.segment_force.size()) - 1);
-      w.segment_force[size_t(cell)] += fy;
-      w.force += fy;
-      auto episode = std::find_if(w.in_contact.begin(), w.in_contact.end(),
-                                  [&who](const Wall::Episode& e) { return e.part == who; });
-      if (episode == w.in_contact.end()) {
-        events.push_back({t, "dcp_contact", w.name,
-                          (w.touched ? "contact: " : "first contact: ") + who + ", segment " + std::to_string(cell), 0});
-        w.touched = true;
-        w.in_contact.push_back({who, 0, -1});
-        episode = w.in_contact.end() - 1;
-      } else {
-        episode->quiet_steps = -1;  // touched this step (counted up to 0 below)
-      }
-      // Pushed more along the track than across it or down: the part
-      // struck the wall's end (or a flare's nose) head-on. The event keeps
-      // the episode's largest longitudinal force.
-      const double fx = std::abs(impulse.x()) / dt;
+      // Pushed more along the track than across it or down: head-on.
       const Vec3 n_abs = normal_impulse.cwiseAbs();
-      if (n_abs.x() > n_abs.y() && n_abs.x() > n_abs.z()) {
-        if (episode->end_strike < 0) {
-          episode->end_strike = int(events.size());
-          char at[40];
-          std::snprintf(at, sizeof at, ", x = %.2f m", point.x());
-          events.push_back({t, "dcp_end_strike", w.name, who + ", segment " + std::to_string(cell) + at, fx});
-        }
-      }
-      if (episode->end_strike >= 0)
-        events[size_t(episode->end_strike)].value = std::max(events[size_t(episode->end_strike)].value, fx);
+      note_wall_contact(t, w, cell, who, fy, std::abs(impulse.x()) / dt, n_abs.x() > n_abs.y() && n_abs.x() > n_abs.z(),
+                        point.x());
     }
   }
   // A strike ends when the wheel leaves the sleeper; its impulse is kept
