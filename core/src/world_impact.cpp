@@ -340,7 +340,7 @@ void World::Impl::move_segments() {
   }
 }
 
-double World::Impl::segment_energy() const {
+double World::Impl::impact_energy() const {
   double e = 0;
   // The elastic energy of the impact contacts of the last step, at the
   // depth the step ended with (its force changed the approach speed, which

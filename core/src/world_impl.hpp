@@ -374,7 +374,7 @@ struct World::Impl {
   void describe_contact_parts(int body, const std::vector<ScenePart>& parts);
   void apply_impacts();
   void move_segments();
-  double segment_energy() const;
+  double impact_energy() const;  // stored by the impact law: contacts, segments, joints
   int rigid_index(const btCollisionObject* o) const;
   std::string part_name(const ImpactRecord& r, int* wheel_key) const;
   void set_wheelset_mask(int k);

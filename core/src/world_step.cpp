@@ -21,7 +21,6 @@ double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-
 // Position and velocity of a point fixed in a body.
 struct PointMotion {
   Vec3 position;
@@ -635,9 +634,8 @@ double World::mechanical_energy() const {
   }
   e += w.nest_energy();  // detailed frame model's spring nests
   e += w.coupler_energy();
-  e += w.segment_energy();  // DCP segments on their anchorages
-  // Hertz wheel-rail, the impact law's elastic branch and Bullet's compliant
-  // contacts store < 0.1 kJ: not counted.
+  e += w.impact_energy();  // the impact law's contacts, DCP segments and wall joints
+  // Hertz wheel-rail and Bullet's compliant contacts store < 0.1 kJ: not counted.
   return e;
 }
 
