@@ -11,7 +11,8 @@
 // (freight-10car-52kmh-dcp1 without device and DCP) for 2 s on a 320 m
 // track and prints the wall time per simulated second against the cars.
 // --duration sets the simulated time of the SCENARIO runs (default 5 s).
-//   usage: derail_bench [SCENARIO...] [--repeat N] [--duration D] [--track-scale] [--train-scale]
+// --contact table|scan overrides the scenarios' contact.method.
+//   usage: derail_bench [SCENARIO...] [--repeat N] [--duration D] [--contact M] [--track-scale] [--train-scale]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -43,10 +44,12 @@ derail::StepProfile run_steps(derail::World& world, long steps) {
 }
 
 // Runs the scenario `repeat` times; returns the median real-time factor.
-double bench(const std::string& path, int repeat, const std::string& duration) {
-  const derail::Scenario sc = derail::load_scenario(path, {{"simulation.duration", duration}});
-  std::printf("scenario %s, dt %.3f ms, %.1f s simulated, %d repeats\n", sc.name.c_str(),
-              sc.simulation.time_step * 1e3, sc.simulation.duration, repeat);
+double bench(const std::string& path, int repeat, const std::string& duration, const std::string& contact) {
+  std::vector<derail::Override> overrides{{"simulation.duration", duration}};
+  if (!contact.empty()) overrides.push_back({"contact.method", contact});
+  const derail::Scenario sc = derail::load_scenario(path, overrides);
+  std::printf("scenario %s, dt %.3f ms, %.1f s simulated, %d repeats, contact %s\n", sc.name.c_str(),
+              sc.simulation.time_step * 1e3, sc.simulation.duration, repeat, sc.contact.method.c_str());
   std::vector<double> rtfs;
   for (int r = 0; r < repeat; ++r) {
     derail::World world(sc);
@@ -54,6 +57,8 @@ double bench(const std::string& path, int repeat, const std::string& duration) {
     const derail::StepProfile sum = run_steps(world, steps);
     const double wall = sum.total;
     rtfs.push_back(world.time() / wall);
+    if (r == 0 && sc.contact.method == "table")
+      std::printf("wheel-rail contacts answered by the table: %.1f %%\n", 100 * world.contact_table_share());
     std::printf("run %d: wall %.3f s, real-time factor %.1f, %.0f steps/s, %.1f us/step "
                 "(wheel-rail %.1f, suspension %.1f, impacts %.1f, bullet %.1f, state %.1f)\n",
                 r + 1, wall, world.time() / wall, double(steps) / wall, 1e6 * wall / double(steps),
@@ -135,9 +140,11 @@ int main(int argc, char** argv) {
   int repeat = 3;
   bool scale = false, trains = false;
   std::string duration = "5 s";
+  std::string contact;  // the scenario's contact.method unless given
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--duration") && i + 1 < argc) duration = argv[++i];
+    else if (!std::strcmp(argv[i], "--contact") && i + 1 < argc) contact = argv[++i];
     else if (!std::strcmp(argv[i], "--track-scale")) scale = true;
     else if (!std::strcmp(argv[i], "--train-scale")) trains = true;
     else paths.push_back(argv[i]);
@@ -151,7 +158,7 @@ int main(int argc, char** argv) {
     paths = {DERAIL_SOURCE_DIR "/scenarios/wagon-52kmh-straight.yaml",
              DERAIL_SOURCE_DIR "/scenarios/wagon-52kmh-dcp1.yaml"};
   std::vector<double> rtf;
-  for (const std::string& p : paths) rtf.push_back(bench(p, repeat, duration));
+  for (const std::string& p : paths) rtf.push_back(bench(p, repeat, duration, contact));
   for (size_t i = 1; i < rtf.size(); ++i)
     std::printf("real-time factor of %s / %s: %.2f\n", paths[i].c_str(), paths[0].c_str(), rtf[i] / rtf[0]);
   return 0;

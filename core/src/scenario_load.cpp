@@ -411,6 +411,7 @@ void serialize(A& a, ContactSpec& x) {
   a.quantity("poisson_ratio", x.poisson_ratio, dim::none);
   a.quantity("damping", x.damping, dim::hc_damping);
   a.quantity("rail_crown_radius", x.rail_crown_radius, dim::length);
+  a.string("method", x.method);
 }
 
 template <class A>
@@ -1753,6 +1754,8 @@ void validate(const Scenario& s, const ReadContext& ctx) {
   v.range("contact.poisson_ratio", c.poisson_ratio, dim::none, 0.0, false, 0.5, true);
   v.non_negative("contact.damping", c.damping, dim::hc_damping);
   v.positive("contact.rail_crown_radius", c.rail_crown_radius, length);
+  if (c.method != "table" && c.method != "scan")
+    v.fail_at("contact.method", "'" + c.method + "' is not a contact method (expected table or scan)");
 
   // Vehicle.
   const VehicleSpec& veh = s.vehicle;

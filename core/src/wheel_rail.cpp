@@ -35,7 +35,6 @@ namespace derail {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kSampleStep = 0.5e-3;  // wheel profile sampling [m]
 
 // Wheel 0 is the left wheel (+y), wheel 1 the right (-y).
 constexpr double side_sign(int wheel) { return wheel == 0 ? 1.0 : -1.0; }
@@ -204,6 +203,7 @@ struct WheelRailContact::Scan {
   double depth[kMaxSamples];
   double cos_t[kMaxSamples];
   double sin_t[kMaxSamples];
+  bool angles_ready = false;  // cos_t, sin_t hold every sample over the head (the table's ladder)
   Vec3 base;      // tape circle centre, track frame
   Vec3 ds;        // d(circle centre)/ds: the axle direction times -sigma
   Vec3 up;        // u: lowest point = centre - r u
@@ -234,7 +234,7 @@ KalkerCoefficients WheelRailContact::kalker_coefficients(double nu) {
 
 WheelRailContact::WheelRailContact(const ProfileTable& wheel_profile, const ProfileTable& rail_profile,
                                    const TrackSpec& track, const WheelsetSpec& wheelset,
-                                   const ContactSpec& contact)
+                                   const ContactSpec& contact, double sample_step)
     : wheel_(wheel_profile),
       rail_(rail_profile),
       nominal_radius_(wheelset.wheel_radius),
@@ -243,7 +243,7 @@ WheelRailContact::WheelRailContact(const ProfileTable& wheel_profile, const Prof
   if (wheel_.size() < 2 || rail_.size() < 2) throw std::invalid_argument("WheelRailContact: empty profile");
   if (!(track.gauge > 0) || !(wheelset.wheel_radius > 0) || !(wheelset.back_to_back > 0) ||
       !(contact.youngs_modulus > 0) || !(contact.rail_crown_radius > 0) || !(track.friction >= 0) ||
-      !(contact.poisson_ratio >= 0 && contact.poisson_ratio < 0.5) || !(contact.damping >= 0))
+      !(contact.poisson_ratio >= 0 && contact.poisson_ratio < 0.5) || !(contact.damping >= 0) || !(sample_step > 0))
     throw std::invalid_argument("WheelRailContact: invalid track, wheelset or contact parameters");
 
   // Rails: gauge points (on the gauge face, 14 mm below the top) `gauge`
@@ -259,9 +259,9 @@ WheelRailContact::WheelRailContact(const ProfileTable& wheel_profile, const Prof
   wheel_origin_y_[0] = wheelset.back_to_back / 2 + flange_back_;
   wheel_origin_y_[1] = -wheel_origin_y_[0];
 
-  // Wheel samples: the whole profile width at ~0.5 mm (at most kMaxSamples).
+  // Wheel samples: the whole profile width at ~sample_step (at most kMaxSamples).
   const double width = wheel_.max_y() - wheel_.min_y();
-  int n = int(std::floor(width / kSampleStep)) + 1;
+  int n = int(std::floor(width / sample_step)) + 1;
   n = std::clamp(n, 3, kMaxSamples);
   const double h = width / double(n - 1);
   sample_step_ = h;
@@ -379,189 +379,253 @@ void WheelRailContact::scan_wheel(int wheel, const Vec3& position, const Mat3& r
   sc.flange_gap = flange_gap;
 }
 
+void WheelRailContact::scan_patches(int i, const Vec3& p, const Mat3& rotation, bool want_patches,
+                                    WheelContact& wc) const {
+  Scan sc;
+  scan_wheel(i, p, rotation, sc);
+  wc.flange_gap = sc.flange_gap;
+  wc.min_gap = sc.min_gap;
+  wc.patches = 0;
+  if (!want_patches || !(sc.min_gap < 0)) return;  // off the rail: no force, Bullet's business
+  patches_from_scan(i, sc, wc);
+}
+
+double WheelRailContact::scan_levels(const Vec3& p, const Mat3& rotation, const double* overlaps, int count,
+                                     WheelContact* out) const {
+  Scan sc;
+  scan_wheel(0, p, rotation, sc);
+  if (!std::isfinite(sc.min_gap)) return sc.min_gap;
+  // The smallest gap refined between its samples (as the patches refine
+  // their overlaps): the vertex of the parabola through the deepest sample
+  // and its neighbours.
+  int kd = sc.k0;
+  for (int k = sc.k0; k <= sc.k1; ++k)
+    if (sc.gap[k] < sc.gap[kd]) kd = k;
+  double refined = sc.gap[kd];
+  if (const double t = vertex_offset(sc.gap, sc.n, kd); t != 0)
+    refined -= 0.25 * (sc.gap[kd - 1] - sc.gap[kd + 1]) * t;
+  // The local normals do not depend on the height: once for every rung.
+  local_normals(1.0, sc.k0, sc.k1, sc);
+  sc.angles_ready = true;
+  double shift = 0;  // added to every gap so far
+  for (int l = 0; l < count; ++l) {
+    WheelContact& wc = out[l];
+    wc = WheelContact{};
+    // Heights enter the gaps additively: the wheel lowered until its
+    // refined smallest gap is -overlaps[l].
+    const double d = -overlaps[l] - refined - shift;
+    for (int k = sc.k0; k <= sc.k1; ++k) sc.gap[k] += d;
+    shift += d;
+    wc.min_gap = sc.min_gap + shift;
+    wc.flange_gap = sc.flange_gap + shift;
+    if (wc.min_gap < 0) patches_from_scan(0, sc, wc);
+  }
+  return refined;
+}
+
+// Normal of each sample in [lo, hi]: the bisector of the wheel's and the
+// rail's surface directions there (the mean of the two angles; at a smooth
+// minimum of the gap they agree).
+void WheelRailContact::local_normals(double sigma, int lo, int hi, Scan& sc) const {
+  for (int k = lo; k <= hi; ++k) {
+    // Wheel: tangent of its lowest line, d q / d s = ds - w'(s) u,
+    // oriented towards +y.
+    double ty = sc.ds.y() - sample_dw_[std::size_t(k)] * sc.up.y();
+    double tz = sc.ds.z() - sample_dw_[std::size_t(k)] * sc.up.z();
+    if (ty < 0) {
+      ty = -ty;
+      tz = -tz;
+    }
+    const double iw = 1 / std::sqrt(ty * ty + tz * tz);
+    // Rail: dz/dy in track y = table slope * d y_rail / d y = -sigma h'.
+    const double m = -sigma * rail_.slope(sc.rail_y[k]);
+    const double ir = 1 / std::sqrt(1 + m * m);
+    const double by = ty * iw + ir, bz = tz * iw + m * ir;
+    const double ib = 1 / std::sqrt(by * by + bz * bz);
+    sc.cos_t[k] = by * ib;
+    sc.sin_t[k] = bz * ib;
+  }
+}
+
+void WheelRailContact::patches_from_scan(int i, Scan& sc, WheelContact& wc) const {
+  const double sigma = side_sign(i);
+  const double origin = rail_origin_y_[i];
+  const double r0 = nominal_radius_;
+  Segment seg[WheelContact::kMaxPatches];
+  const int np = find_patches(sc.gap, sc.k0, sc.k1 + 1, seg);
+  wc.patches = np;
+  for (int j = 0; j < np; ++j) {
+    ContactPatch& cp = wc.patch[std::size_t(j)];
+    // The local normal of each overlapping sample, and its local normal
+    // overlap d = vertical overlap * cos.
+    const int lo = seg[j].lo, hi = seg[j].hi;
+    int kmax = seg[j].deepest;
+    double dmax = 0, vmax = 0;
+    if (!sc.angles_ready) local_normals(sigma, lo, hi, sc);
+    for (int k = lo; k <= hi; ++k) {
+      const double g = sc.gap[k];
+      const double d = g < 0 ? -g * sc.cos_t[k] : 0.0;
+      sc.depth[k] = d;
+      vmax = std::max(vmax, -g);
+      if (d > dmax) {
+        dmax = d;
+        kmax = k;
+      }
+    }
+    // Patch normal and point: the mean over the samples weighted by
+    // d - dmax/2. For a parabolic gap that is exactly the lateral
+    // distribution of the Hertz load (the Hertz patch is where the rigid
+    // overlap exceeds half its maximum, and the line load is linear in the
+    // overlap there), and it is continuous where wheel and rail are nearly
+    // conformal (the tread at rest, the flange root against the gauge
+    // corner) and the deepest sample jumps along the patch.
+    double wsum = 0, ny = 0, nz = 0, ssum = 0;
+    for (int k = lo; k <= hi; ++k) {
+      const double wgt = sc.depth[k] - 0.5 * dmax;
+      if (!(wgt > 0)) continue;
+      wsum += wgt;
+      ny -= wgt * sc.sin_t[k];  // normal (-sin, cos) in (y, z)
+      nz += wgt * sc.cos_t[k];
+      ssum += wgt * sample_s_[std::size_t(k)];
+    }
+    if (!(wsum > 0)) {  // a single touching sample: its own normal
+      wsum = 1;
+      ny = -sc.sin_t[kmax];
+      nz = sc.cos_t[kmax];
+      ssum = sample_s_[std::size_t(kmax)];
+    }
+    // Parabolic refinement of the largest overlap between its neighbours
+    // (inside the patch), so it does not ripple with the sample grid.
+    if (kmax > lo && kmax < hi) {
+      const double d0 = sc.depth[kmax - 1], d1 = sc.depth[kmax], d2 = sc.depth[kmax + 1];
+      const double curv = d0 - 2 * d1 + d2;
+      if (curv < 0) {
+        const double t = std::clamp(0.5 * (d0 - d2) / curv, -1.0, 1.0);
+        dmax = std::max(dmax, d1 - 0.25 * (d0 - d2) * t);
+      }
+    }
+    const double nn = std::sqrt(ny * ny + nz * nz);
+    const double sn = -ny / nn, cs = nz / nn;  // sin, cos of the tangent angle theta
+    // (Clamped: the weighted mean of one edge sample can round past it.)
+    const double s = std::clamp(ssum / wsum, sample_s_.front(), sample_s_.back());
+    const double w = wheel_.value(s);
+    const Vec3 q = sc.base + sc.ds * s - (r0 + w) * sc.up;
+    cp.point = q;
+    cp.normal = Vec3(0, -sn, cs);           // from the rail into the wheel
+    cp.tangent_long = Vec3::UnitX();        // x has no component along n
+    cp.tangent_lat = Vec3(0, cs, sn);       // t1 x t2 = n
+    cp.wheel_s = s;
+    cp.rail_y = sigma * (origin - q.y());
+    cp.contact_angle = sigma * std::atan2(sn, cs);  // > 0 when n leans towards the track centre
+    cp.vertical_overlap = vmax;
+    cp.overlap = dmax;
+    cp.rolling_radius = r0 + w;
+  }
+}
+
+bool WheelRailContact::scan_geometry(int wheel, const Vec3& position, const Mat3& rotation,
+                                     WheelContact& out) const {
+  out = WheelContact{};
+  scan_patches(wheel, position, rotation, true, out);
+  return true;
+}
+
+void WheelRailContact::patch_forces(const WheelsetState& st, double speed, double dir, double dt,
+                                    ContactPatch& cp) const {
+  const Vec3& p = st.position;
+  const Vec3& v = st.velocity;
+  const Vec3& omega = st.angular_velocity;
+  const Vec3& q = cp.point;
+  const Vec3& n = cp.normal;
+  // Wheel material velocity at the contact, relative to the static rail.
+  const Vec3 r = q - p;
+  const Vec3 vc = v + omega.cross(r);
+  // The overlap changes only with the motion of the wheel's shape: its
+  // spin about its own axle moves the surface within itself. (vc would
+  // count the rolling of a yawed wheel, about -V psi in y, as approach
+  // along the steep flange normal: -V psi sin(angle).)
+  const Vec3 axle = st.rotation.col(1);
+  cp.overlap_rate = -n.dot(v + (omega - omega.dot(axle) * axle).cross(r));
+
+  // Hertz with Hunt-Crossley damping; a contact cannot pull.
+  cp.stiffness = hertz_stiffness(cp.rolling_radius);
+  const double delta = std::max(cp.overlap, 0.0);
+  // The damper c = 1.5 alpha K delta^1.5 is integrated backward-Euler
+  // like the creep (c v / (1 + 2 c dt / m_eff), the 2 for the other
+  // wheel landing at the same time): explicit, a wheel landing on its
+  // rail after a jump was thrown back up faster than it came down.
+  const double elastic = cp.stiffness * delta * std::sqrt(delta);
+  const double c_hc = 1.5 * contact_.damping * elastic;
+  double damper = c_hc * cp.overlap_rate;
+  if (dt > 0 && st.mass > 0 && damper > 0) {
+    const Vec3 rn = r.cross(n);
+    const double inv_m = 1 / st.mass + rn.dot(st.inv_inertia * rn);
+    damper /= 1 + 2 * c_hc * dt * inv_m;
+  }
+  const double n_force = std::max(0.0, elastic + damper);
+  cp.normal_force = n_force;
+
+  // Kalker linear creep (G c^2 C11, G c^2 C22, G c^3 C23) on the Hertz
+  // patch radius c = sqrt(ab) of the current normal force.
+  cp.creepage_long = vc.dot(cp.tangent_long) / speed;
+  cp.creepage_lat = vc.dot(cp.tangent_lat) / speed;
+  cp.spin = omega.dot(n) / speed;
+  if (n_force > 0) {
+    const double c = contact_radius(n_force, cp.rolling_radius);
+    const double gc2 = shear_modulus_ * c * c;
+    cp.contact_radius = c;
+    cp.f11 = gc2 * kalker_.c11;
+    cp.f22 = gc2 * kalker_.c22;
+    cp.f23 = gc2 * c * kalker_.c23;
+    // Force on the wheel opposes its slip; spin about the upward normal
+    // (relative to the rail) pushes the wheel to -t2 when rolling to +x
+    // (material enters the patch at its front).
+    cp.linear_long = -cp.f11 * cp.creepage_long;
+    cp.linear_lat = -cp.f22 * cp.creepage_lat - dir * cp.f23 * cp.spin;
+    cp.creep_long = cp.linear_long;
+    cp.creep_lat = cp.linear_lat;
+  }
+}
+
 WheelsetContact WheelRailContact::compute(const WheelsetState& st, double dt,
                                           std::array<bool, 2> active) const {
   WheelsetContact out;
   const Vec3& p = st.position;
-  const Vec3& v = st.velocity;
-  const Vec3& omega = st.angular_velocity;
   // Creepages are normalised by the rolling speed; the floor keeps them
   // finite at standstill (the backward-Euler form below keeps the forces
   // stable there). The spin-induced lateral force depends on the direction
   // in which material passes through the patch, hence `dir`.
-  const double speed = std::max(std::abs(v.x()), kMinRollingSpeed);
-  const double dir = v.x() >= 0 ? 1.0 : -1.0;
+  const double speed = std::max(std::abs(st.velocity.x()), kMinRollingSpeed);
+  const double dir = st.velocity.x() >= 0 ? 1.0 : -1.0;
   const bool implicit = dt > 0 && st.mass > 0;
-  const double alpha = contact_.damping;
   const double mu = friction_;
-  const double r0 = nominal_radius_;
 
-  Scan sc;
   for (int i = 0; i < 2; ++i) {
-    const double sigma = side_sign(i);
-    const double origin = rail_origin_y_[i];
     WheelContact& wc = out.wheel[std::size_t(i)];
-    scan_wheel(i, p, st.rotation, sc);
-
-    wc.flange_gap = sc.flange_gap;
-    wc.min_gap = sc.min_gap;
     // A wheel handed over to Bullet collision keeps its gaps (for the
     // hand-back decision) but gets no force from this element.
-    if (!active[std::size_t(i)]) continue;
-    if (!(sc.min_gap < 0)) continue;  // off the rail: no force, Bullet's business
-
-    Segment seg[WheelContact::kMaxPatches];
-    const int np = find_patches(sc.gap, sc.k0, sc.k1 + 1, seg);
-    if (np == 0) continue;  // off the rail: no force, Bullet's business
+    const bool want = active[std::size_t(i)];
+    if (table_ && table_patches(i, p, st.rotation, want, wc)) {
+      ++table_hits_;
+    } else {
+      if (table_) ++table_misses_;
+      scan_patches(i, p, st.rotation, want, wc);
+    }
+    if (wc.patches == 0) continue;
     wc.in_contact = true;
-    wc.patches = np;
-
     double best_n = -1;
     double best_overlap = -1;
-    for (int j = 0; j < np; ++j) {
+    for (int j = 0; j < wc.patches; ++j) {
       ContactPatch& cp = wc.patch[std::size_t(j)];
-      // Normal of each overlapping sample: the bisector of the wheel's and
-      // the rail's surface directions there (the mean of the two angles; at
-      // a smooth minimum of the gap they agree), and its local normal
-      // overlap d = vertical overlap * cos.
-      const int lo = seg[j].lo, hi = seg[j].hi;
-      int kmax = seg[j].deepest;
-      double dmax = 0, vmax = 0;
-      for (int k = lo; k <= hi; ++k) {
-        const double g = sc.gap[k];
-        // Wheel: tangent of its lowest line, d q / d s = ds - w'(s) u,
-        // oriented towards +y.
-        double ty = sc.ds.y() - sample_dw_[std::size_t(k)] * sc.up.y();
-        double tz = sc.ds.z() - sample_dw_[std::size_t(k)] * sc.up.z();
-        if (ty < 0) {
-          ty = -ty;
-          tz = -tz;
-        }
-        const double iw = 1 / std::sqrt(ty * ty + tz * tz);
-        // Rail: dz/dy in track y = table slope * d y_rail / d y = -sigma h'.
-        const double m = -sigma * rail_.slope(sc.rail_y[k]);
-        const double ir = 1 / std::sqrt(1 + m * m);
-        const double by = ty * iw + ir, bz = tz * iw + m * ir;
-        const double ib = 1 / std::sqrt(by * by + bz * bz);
-        sc.cos_t[k] = by * ib;
-        sc.sin_t[k] = bz * ib;
-        const double d = g < 0 ? -g * sc.cos_t[k] : 0.0;
-        sc.depth[k] = d;
-        vmax = std::max(vmax, -g);
-        if (d > dmax) {
-          dmax = d;
-          kmax = k;
-        }
-      }
-      // Patch normal and point: the mean over the samples weighted by
-      // d - dmax/2. For a parabolic gap that is exactly the lateral
-      // distribution of the Hertz load (the Hertz patch is where the rigid
-      // overlap exceeds half its maximum, and the line load is linear in the
-      // overlap there), and it is continuous where wheel and rail are nearly
-      // conformal (the tread at rest, the flange root against the gauge
-      // corner) and the deepest sample jumps along the patch.
-      double wsum = 0, ny = 0, nz = 0, ssum = 0;
-      for (int k = lo; k <= hi; ++k) {
-        const double wgt = sc.depth[k] - 0.5 * dmax;
-        if (!(wgt > 0)) continue;
-        wsum += wgt;
-        ny -= wgt * sc.sin_t[k];  // normal (-sin, cos) in (y, z)
-        nz += wgt * sc.cos_t[k];
-        ssum += wgt * sample_s_[std::size_t(k)];
-      }
-      if (!(wsum > 0)) {  // a single touching sample: its own normal
-        wsum = 1;
-        ny = -sc.sin_t[kmax];
-        nz = sc.cos_t[kmax];
-        ssum = sample_s_[std::size_t(kmax)];
-      }
-      // Parabolic refinement of the largest overlap between its neighbours
-      // (inside the patch), so it does not ripple with the sample grid.
-      if (kmax > lo && kmax < hi) {
-        const double d0 = sc.depth[kmax - 1], d1 = sc.depth[kmax], d2 = sc.depth[kmax + 1];
-        const double curv = d0 - 2 * d1 + d2;
-        if (curv < 0) {
-          const double t = std::clamp(0.5 * (d0 - d2) / curv, -1.0, 1.0);
-          dmax = std::max(dmax, d1 - 0.25 * (d0 - d2) * t);
-        }
-      }
-      const double nn = std::sqrt(ny * ny + nz * nz);
-      const double sn = -ny / nn, cs = nz / nn;  // sin, cos of the tangent angle theta
-      const Vec3 n(0, -sn, cs);                  // from the rail into the wheel
-      const Vec3 t1 = Vec3::UnitX();             // x has no component along n
-      const Vec3 t2(0, cs, sn);                  // t1 x t2 = n
-      // (Clamped: the weighted mean of one edge sample can round past it.)
-      const double s = std::clamp(ssum / wsum, sample_s_.front(), sample_s_.back());
-      const double w = wheel_.value(s);
-      const Vec3 q = sc.base + sc.ds * s - (r0 + w) * sc.up;
-
-      cp.point = q;
-      cp.normal = n;
-      cp.tangent_long = t1;
-      cp.tangent_lat = t2;
-      cp.wheel_s = s;
-      cp.rail_y = sigma * (origin - q.y());
-      cp.contact_angle = sigma * std::atan2(sn, cs);  // > 0 when n leans towards the track centre
-      cp.vertical_overlap = vmax;
-      cp.overlap = dmax;
-      cp.rolling_radius = r0 + w;
-
-      // Wheel material velocity at the contact, relative to the static rail.
-      const Vec3 r = q - p;
-      const Vec3 vc = v + omega.cross(r);
-      // The overlap changes only with the motion of the wheel's shape: its
-      // spin about its own axle moves the surface within itself. (vc would
-      // count the rolling of a yawed wheel, about -V psi in y, as approach
-      // along the steep flange normal: -V psi sin(angle).)
-      const Vec3 axle = st.rotation.col(1);
-      cp.overlap_rate = -n.dot(v + (omega - omega.dot(axle) * axle).cross(r));
-
-      // Hertz with Hunt-Crossley damping; a contact cannot pull.
-      cp.stiffness = hertz_stiffness(cp.rolling_radius);
-      const double delta = std::max(cp.overlap, 0.0);
-      // The damper c = 1.5 alpha K delta^1.5 is integrated backward-Euler
-      // like the creep (c v / (1 + 2 c dt / m_eff), the 2 for the other
-      // wheel landing at the same time): explicit, a wheel landing on its
-      // rail after a jump was thrown back up faster than it came down.
-      const double elastic = cp.stiffness * delta * std::sqrt(delta);
-      const double c_hc = 1.5 * alpha * elastic;
-      double damper = c_hc * cp.overlap_rate;
-      if (implicit && damper > 0) {
-        const Vec3 rn = (q - p).cross(n);
-        const double inv_m = 1 / st.mass + rn.dot(st.inv_inertia * rn);
-        damper /= 1 + 2 * c_hc * dt * inv_m;
-      }
-      const double n_force = std::max(0.0, elastic + damper);
-      cp.normal_force = n_force;
-
-      // Kalker linear creep (G c^2 C11, G c^2 C22, G c^3 C23) on the Hertz
-      // patch radius c = sqrt(ab) of the current normal force.
-      cp.creepage_long = vc.dot(t1) / speed;
-      cp.creepage_lat = vc.dot(t2) / speed;
-      cp.spin = omega.dot(n) / speed;
-      if (n_force > 0) {
-        const double c = contact_radius(n_force, cp.rolling_radius);
-        const double gc2 = shear_modulus_ * c * c;
-        cp.contact_radius = c;
-        cp.f11 = gc2 * kalker_.c11;
-        cp.f22 = gc2 * kalker_.c22;
-        cp.f23 = gc2 * c * kalker_.c23;
-        // Force on the wheel opposes its slip; spin about the upward normal
-        // (relative to the rail) pushes the wheel to -t2 when rolling to +x
-        // (material enters the patch at its front).
-        cp.linear_long = -cp.f11 * cp.creepage_long;
-        cp.linear_lat = -cp.f22 * cp.creepage_lat - dir * cp.f23 * cp.spin;
-        cp.creep_long = cp.linear_long;
-        cp.creep_lat = cp.linear_lat;
-      }
-      if (n_force > best_n) {
-        best_n = n_force;
+      patch_forces(st, speed, dir, dt, cp);
+      if (cp.normal_force > best_n) {
+        best_n = cp.normal_force;
         wc.contact_angle = cp.contact_angle;
       }
       if (cp.overlap > best_overlap) {
         best_overlap = cp.overlap;
         wc.penetration = cp.overlap;
-        wc.point = q;
+        wc.point = cp.point;
       }
     }
   }

@@ -669,6 +669,7 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   build_device();
   build_containment();
   build_vehicle();
+  if (s.contact.method == "table") contact->use_table();
   index_track_objects();
   update_track_window();
   contacts.resize(wheelsets.size());

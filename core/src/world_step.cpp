@@ -642,6 +642,11 @@ int World::collision_object_count() const { return impl_->dynamics->getNumCollis
 bool World::wheel_on_rail(int wheelset, int side) const {
   return impl_->on_rail.at(size_t(wheelset))[size_t(side)];
 }
+double World::contact_table_share() const {
+  const WheelRailContact& c = *impl_->contact;
+  const double n = double(c.table_hits() + c.table_misses());
+  return c.has_table() && n > 0 ? double(c.table_hits()) / n : std::nan("");
+}
 int World::sleepers_broken() const { return int(impl_->loose_sleepers.size()); }
 std::vector<LoadCell> World::load_cells() const {
   std::vector<LoadCell> cells;

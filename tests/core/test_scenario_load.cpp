@@ -325,6 +325,7 @@ std::vector<std::pair<std::string, std::string>> AllStrings(const Scenario& s) {
       {"name", s.name},
       {"description", s.description},
       {"simulation.impact_law", s.simulation.impact_law},
+      {"contact.method", s.contact.method},
       {"track.rail.profile", s.track.rail.profile.path},
       {"vehicle.name", s.vehicle.name},
       {"vehicle.bogie.kind", s.vehicle.bogie.kind},
@@ -1108,7 +1109,7 @@ track:
              breakable: false, break_impulse: 2 kN*s, break_force: 600 kN, mass: 260 kg}
   fasteners: {enabled: false, distance_from_rail: 0.16 m, length: 0.11 m, width: 0.05 m, height: 0.07 m}
   side_barriers: {offset: 2.1 m, height: 0.6 m, thickness: 0.25 m}
-contact: {youngs_modulus: 200 GPa, poisson_ratio: 0.29, damping: 0.1 s/m, rail_crown_radius: 0.3001 m}
+contact: {youngs_modulus: 200 GPa, poisson_ratio: 0.29, damping: 0.1 s/m, rail_crown_radius: 0.3001 m, method: table}
 vehicle:
   name: every key
   speed: 52 km/h

@@ -236,6 +236,10 @@ struct ContactSpec {
   double poisson_ratio = 0.28;
   double damping = 15;             // [s/m] Hunt-Crossley coefficient alpha (stands in for pad/track damping)
   double rail_crown_radius = 0.30; // [m] used for the Hertz contact stiffness and patch size
+  // scan: the profiles scanned every step (the reference); table: the
+  // patches' geometry interpolated from tables over each wheel's shift,
+  // roll and overlap (built once per profile pair; docs/model.md).
+  std::string method = "scan";
 };
 
 struct WheelsetSpec {

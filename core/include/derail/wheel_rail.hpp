@@ -14,6 +14,7 @@
 #include <array>
 #include <cstddef>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -172,9 +173,12 @@ class WheelRailContact {
   static constexpr double kMinRollingSpeed = 0.1;      // [m/s]
 
   // Builds the contact geometry for one wheelset on the track.
+  // `sample_step` is the lateral spacing of the wheel profile's samples
+  // (the scan's resolution; finer only to measure its discretisation).
+  static constexpr double kSampleStep = 0.5e-3;  // [m]
   WheelRailContact(const ProfileTable& wheel_profile, const ProfileTable& rail_profile,
                    const TrackSpec& track, const WheelsetSpec& wheelset,
-                   const ContactSpec& contact);
+                   const ContactSpec& contact, double sample_step = kSampleStep);
 
   // Contact forces for the current state. `dt` is the fixed step, used for a
   // backward-Euler treatment of the creep damping (the creep force is the
@@ -217,9 +221,47 @@ class WheelRailContact {
   // Kalker's C11, C22, C23 for a/b = 1 interpolated linearly in Poisson's ratio.
   static KalkerCoefficients kalker_coefficients(double poisson_ratio);
 
+  // Contact tables (wheel_rail_table.cpp): the patches' geometry tabulated
+  // once over each wheel's lateral shift, roll and overlap, and
+  // interpolated in compute() instead of scanning the profiles. States
+  // outside the table, or between nodes whose patches differ, are scanned,
+  // as are all states before this is called (contact.method: scan).
+  // Tables are shared between elements of the same profiles and geometry.
+  void use_table();
+  bool has_table() const { return table_ != nullptr; }
+  // Wheels answered by the table and by the scan since construction (with
+  // a table); for the benchmark.
+  long table_hits() const { return table_hits_; }
+  long table_misses() const { return table_misses_; }
+  // The geometry the table gives for a wheel (false: outside the table, or
+  // no table); exposed for the tests that hold it against the scan.
+  bool table_geometry(int wheel, const Vec3& position, const Mat3& rotation, WheelContact& out) const;
+  bool scan_geometry(int wheel, const Vec3& position, const Mat3& rotation, WheelContact& out) const;
+
  private:
-  static constexpr int kMaxSamples = 512;
-  struct Scan;  // per-wheel sampling of the gap function (wheel_rail.cpp)
+  struct Scan;   // per-wheel sampling of the gap function (wheel_rail.cpp)
+  struct Table;  // wheel_rail_table.cpp
+  std::shared_ptr<const Table> table_;
+  mutable long table_hits_ = 0, table_misses_ = 0;
+  std::shared_ptr<const Table> build_table() const;
+  void fill_table(const Table& table, int roll_row, int first_shift) const;  // one block of nodes
+  // Patch geometry of one wheel (contact point, normal, overlap, radius),
+  // and its gaps: by scanning the profiles, or from the table.
+  void scan_patches(int wheel, const Vec3& position, const Mat3& rotation, bool want_patches,
+                    WheelContact& out) const;
+  void patches_from_scan(int wheel, Scan& scan, WheelContact& out) const;
+  void local_normals(double sigma, int lo, int hi, Scan& scan) const;
+  // The left wheel at a pose lowered until its smallest gap, refined
+  // between samples, is -overlaps[l] [m] for each l in turn: out[l] gets
+  // the scan's patches (one scan for all). Returns that refined gap at the
+  // pose itself (+infinity when the wheel is not over its rail head).
+  double scan_levels(const Vec3& position, const Mat3& rotation, const double* overlaps, int count,
+                     WheelContact* out) const;
+  bool table_patches(int wheel, const Vec3& position, const Mat3& rotation, bool want_patches,
+                     WheelContact& out) const;
+  // Normal and creep forces of a patch from its geometry and the motion.
+  void patch_forces(const WheelsetState& st, double speed, double dir, double dt, ContactPatch& cp) const;
+  static constexpr int kMaxSamples = 2048;  // a 135 mm profile at 0.07 mm
   void scan_wheel(int wheel, const Vec3& position, const Mat3& rotation, Scan& out) const;
   // Total vertical force of a centred, level, resting wheelset at height z.
   double level_vertical_force(double z) const;

@@ -159,6 +159,9 @@ class World {
   // Whether wheel `side` (0 left, 1 right) of wheelset k is on its rail
   // (carried by the wheel-rail force element) or handed over to Bullet.
   bool wheel_on_rail(int wheelset, int side) const;
+  // With contact.method: table, the share of wheel-rail evaluations the
+  // table answered (the rest were scanned); NaN without a table.
+  double contact_table_share() const;
   int sleepers_broken() const;
   // Every object struck so far under the crushing law, in build order.
   std::vector<Damage> damage() const;
