@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include <BulletCollision/BroadphaseCollision/btBroadphaseProxy.h>
+#include <BulletCollision/BroadphaseCollision/btCollisionAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btCollisionObject.h>
+#include <LinearMath/btAabbUtil2.h>
 #include <BulletCollision/CollisionShapes/btCollisionShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 
@@ -38,7 +41,41 @@ bool on_joined_end(const btCollisionObject* piece, const btVector3& local_point,
          ((ends & kHighEnd) && local_point.x() > hi.x() - tolerance);
 }
 
+// Bullet's broadphase keeps a pair while the pair's fattened bounding boxes
+// overlap (a 5 cm margin and more), and the bounding boxes of the wheels'
+// cylinders reach 7 cm below their flanges: a wheelset running on its
+// rails stays paired with every clamp and sleeper under it, and its
+// compound algorithm walks its children against them every step only to
+// find them apart (36 pairs a step for the wagon, 450 for the freight
+// train). A pair that holds no manifold and that either has tight bounding
+// boxes (the proxies' own, the contact threshold included) apart, or that
+// the world says cannot touch, is skipped: processing it would create no
+// manifold (a child's convex test that found the shapes apart keeps
+// none) and destroy none, so it would change nothing. A pair is processed
+// once before it is ever skipped, as before.
+bool skip_idle_pair(const btBroadphasePair& pair, const SeamlessDispatcher& d) {
+  if (!pair.m_algorithm) return false;
+  const btBroadphaseProxy* a = pair.m_pProxy0;
+  const btBroadphaseProxy* b = pair.m_pProxy1;
+  const auto* oa = static_cast<const btCollisionObject*>(a->m_clientObject);
+  const auto* ob = static_cast<const btCollisionObject*>(b->m_clientObject);
+  const bool apart = !TestAabbAgainstAabb2(a->m_aabbMin, a->m_aabbMax, b->m_aabbMin, b->m_aabbMax);
+  if (!apart && !(d.cannot_touch && d.cannot_touch(oa, ob))) return false;
+  btManifoldArray manifolds;
+  pair.m_algorithm->getAllContactManifolds(manifolds);
+  return manifolds.size() == 0;
+}
+
+void near_callback(btBroadphasePair& pair, btCollisionDispatcher& dispatcher, const btDispatcherInfo& info) {
+  if (!skip_idle_pair(pair, static_cast<const SeamlessDispatcher&>(dispatcher)))
+    btCollisionDispatcher::defaultNearCallback(pair, dispatcher, info);
+}
+
 }  // namespace
+
+SeamlessDispatcher::SeamlessDispatcher(btCollisionConfiguration* config) : btCollisionDispatcher(config) {
+  setNearCallback(near_callback);
+}
 
 void mark_joined_ends(btCollisionObject& piece, bool low_x_end, bool high_x_end) {
   piece.setUserIndex3(joined_ends(&piece) | (low_x_end ? kLowEnd : 0) | (high_x_end ? kHighEnd : 0));

@@ -9,6 +9,8 @@
 // the face of the box the body is pressed into carries it. It then calls
 // `after_narrow_phase`, where the world adjusts the contacts of wheels just
 // handed over to Bullet (world_step.cpp), before the solver sees them.
+// It also skips the pairs that cannot change anything (see
+// skip_idle_compound_pair in seam_filter.cpp).
 #pragma once
 
 #include <functional>
@@ -25,7 +27,7 @@ void mark_joined_ends(btCollisionObject& piece, bool low_x_end, bool high_x_end)
 
 class SeamlessDispatcher : public btCollisionDispatcher {
  public:
-  using btCollisionDispatcher::btCollisionDispatcher;
+  explicit SeamlessDispatcher(btCollisionConfiguration* config);
   void dispatchAllCollisionPairs(btOverlappingPairCache* pairs, const btDispatcherInfo& info,
                                  btDispatcher* dispatcher) override;
 
@@ -37,6 +39,10 @@ class SeamlessDispatcher : public btCollisionDispatcher {
   // Pairs whose contacts a force element of the world carries instead of
   // the solver (the impact law): their manifolds are kept, not solved.
   std::function<bool(const btCollisionObject*, const btCollisionObject*)> solver_ignores;
+  // Pairs that cannot touch in the world's present state (a wheelset on
+  // its rails and the track under the rail heads): skipped while they hold
+  // no manifold (skip_idle_pair in seam_filter.cpp).
+  std::function<bool(const btCollisionObject*, const btCollisionObject*)> cannot_touch;
 };
 
 }  // namespace derail

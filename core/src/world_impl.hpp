@@ -376,6 +376,9 @@ struct World::Impl {
                          double x);
   // Impacts (world_impact.cpp).
   static bool impact_pair(const btCollisionObject* a, const btCollisionObject* b);
+  // A wheelset on its rails and an object wholly below its wheels' reach
+  // (world_step.cpp; SeamlessDispatcher::cannot_touch).
+  bool cannot_touch(const btCollisionObject* a, const btCollisionObject* b) const;
   ImpactTarget& add_impact_target(btCollisionObject& obj, const MaterialSpec& material, ObjectKind kind, int index,
                                   const std::string& name);
   void describe_contact_parts(int body, const std::vector<ScenePart>& parts);

@@ -340,6 +340,24 @@ void World::Impl::check_state() const {
 
 // --- hand-over between the wheel-rail force element and Bullet collision ---
 
+// A wheel that the element carries stands on its rail head, so its lowest
+// point, the flange tip, lies no further below the rail top than the
+// profile's depth (flange tip over the lowest tread point, 31 mm for
+// S1002), plus what tilt (3 deg over the 40 mm from the contact to the
+// tip: 2 mm) and overlap add: this margin covers both with room to spare.
+// Clamps (top 100 mm below the rail top), sleepers and slab lie below it.
+constexpr double kRunningReach = 0.02;  // [m] below the flange tip's lowest running position
+
+bool World::Impl::cannot_touch(const btCollisionObject* a, const btCollisionObject* b) const {
+  if (ObjectKind(a->getUserIndex()) != ObjectKind::wheelset) std::swap(a, b);
+  if (ObjectKind(a->getUserIndex()) != ObjectKind::wheelset) return false;
+  const std::array<bool, 2>& on = on_rail[size_t(a->getUserIndex2())];
+  if (!on[0] || !on[1]) return false;
+  // The other object's bounding box (the contact threshold included) lies
+  // wholly below where a wheel standing on its rail head can reach.
+  return double(b->getBroadphaseHandle()->m_aabbMax.z()) < -contact->profile_depth() - kRunningReach;
+}
+
 void World::Impl::set_wheelset_mask(int k) {
   // Bullet only re-filters pairs when an object enters the broadphase again.
   btRigidBody* body = rigid[size_t(wheelsets[size_t(k)].index)].get();

@@ -211,6 +211,7 @@ class WheelRailContact {
   double rail_origin_y(int wheel) const { return rail_origin_y_[wheel]; }   // track frame
   double flange_back() const { return flange_back_; }  // flange back to tape circle, from the profile [m]
   double flange_region_start() const { return flange_start_; }  // wheel s of kFlangeRegionHeight [m]
+  double profile_depth() const { return wheel_max_ - wheel_min_; }  // flange tip over the lowest tread point [m]
   double effective_modulus() const { return e_star_; }  // E* = E / (2 (1 - nu^2))
   double shear_modulus() const { return shear_modulus_; }
   const KalkerCoefficients& kalker() const { return kalker_; }
