@@ -217,7 +217,9 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& o) {
           break;
         }
       }
+      const auto step_start = std::chrono::steady_clock::now();
       world.step();
+      r.step_wall_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count();
       if (world.step_count() % every == 0) recorder.sample(world);
       instruments.observe(world);
       if (world.step_count() % pose_every == 0) poses.sample(world);
@@ -288,7 +290,7 @@ std::string summary_json(const Scenario& sc, const RunResult& r) {
   j.value("steps", r.steps).value("time_step", sc.simulation.time_step);
   j.value("simulated_time", r.simulated_time);
   j.value("wall_time", r.wall_time).value("real_time_factor", r.real_time_factor);
-  j.value("render_wall_time", r.render_wall_time);
+  j.value("render_wall_time", r.render_wall_time).value("step_wall_time", r.step_wall_time);
   j.begin_object("vehicle");
   j.value("weight", r.vehicle_weight).value("static_wheel_load", r.static_wheel_load);
   j.value("initial_speed", r.maxima.initial_speed).value("final_speed", r.maxima.final_speed);
@@ -413,7 +415,8 @@ void print_summary(std::ostream& out, const Scenario& sc, const RunResult& r) {
   out << std::fixed << std::setprecision(3);
   out << "  simulated " << r.simulated_time << " s in " << r.steps << " steps of "
       << sc.simulation.time_step * 1e3 << " ms, wall " << r.wall_time << " s ("
-      << std::setprecision(1) << r.real_time_factor << "x real time)";
+      << std::setprecision(1) << r.real_time_factor << "x real time; stepping "
+      << std::setprecision(3) << r.step_wall_time << " s)";
   if (r.render_wall_time > 0) out << std::setprecision(1) << ", rendering " << r.render_wall_time << " s";
   out << "\n";
   out << std::setprecision(2) << "  speed " << m.initial_speed * 3.6 << " -> " << m.final_speed * 3.6

@@ -297,6 +297,11 @@ void World::Impl::build_track() {
                              {x, 0, sleeper_top - sl.height / 2}, group::sleeper,
                              ObjectKind::sleeper, index);
     s.scene_object = int(scene.objects.size()) - 1;
+    {
+      const btTransform& t = track_objects[size_t(s.object)]->getWorldTransform();
+      const btQuaternion q = t.getRotation();
+      s.laid = {to_eigen(t.getOrigin()), Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z())};
+    }
     if (sl.breakable) {
       // A breakable sleeper's pose may change: it is in the pose log.
       scene.objects.back().dynamic = true;
@@ -726,9 +731,11 @@ std::vector<ScenePose> World::dynamic_poses() const {
     }
     // A sleeper: where it was laid until it breaks, then its loose body.
     const Sleeper& sl = w.sleepers[size_t(sleeper)];
-    const btCollisionObject* o = sl.loose_body >= 0 ? w.loose_sleepers[size_t(sl.loose_body)].get()
-                                                    : w.track_objects[size_t(sl.object)].get();
-    const btTransform& t = o->getWorldTransform();
+    if (sl.loose_body < 0) {
+      poses.push_back(sl.laid);
+      continue;
+    }
+    const btTransform& t = w.loose_sleepers[size_t(sl.loose_body)]->getWorldTransform();
     const btQuaternion q = t.getRotation();
     poses.push_back({to_eigen(t.getOrigin()), Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z())});
   }

@@ -72,6 +72,7 @@ struct Sleeper {
   double x = 0;
   double strike_impulse = 0;   // impact_law bullet: horizontal impulse of the current strike [N s]
   int quiet_steps = 0;         // steps since the last wheel contact
+  ScenePose laid;              // its pose as laid (held sleepers never move)
 };
 
 // A track object the vehicle's steel parts strike through the impact law

@@ -41,6 +41,7 @@ struct RunResult {
   double wall_time = 0;         // [s] building the world, stepping and recording
   double real_time_factor = 0;  // simulated_time / wall_time
   double render_wall_time = 0;  // [s] the pose observer's (renderer's) share, not in wall_time
+  double step_wall_time = 0;    // [s] of wall_time, inside World::step (the rest: build and recording)
   double vehicle_weight = 0;     // [N]
   double static_wheel_load = 0;  // [N]
   RunMaxima maxima;
