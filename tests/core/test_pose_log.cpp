@@ -239,8 +239,12 @@ TEST(PoseLog, TheRenderersTimeIsKeptOutOfTheRunsWallTime) {
   EXPECT_GE(r.render_wall_time, rendering);
   EXPECT_LT(r.wall_time, total - rendering);
   EXPECT_DOUBLE_EQ(r.real_time_factor, r.simulated_time / r.wall_time);
+  // The stepping is part of the wall time, and so is not the rendering.
+  EXPECT_GT(r.step_wall_time, 0.0);
+  EXPECT_LT(r.step_wall_time, r.wall_time);
   const std::string summary = test::read_file(tmp.path() / "run" / "summary.json");
   EXPECT_NE(summary.find("\"render_wall_time\": "), std::string::npos);
+  EXPECT_NE(summary.find("\"step_wall_time\": "), std::string::npos);
 }
 
 TEST(FrameOutputs, RemovesOnlyTheRenderersFiles) {
