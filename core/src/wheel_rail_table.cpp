@@ -77,6 +77,7 @@ struct WheelRailContact::Table {
     Patch patch[kTablePatches];
   };
   int ny = 0, nt = 0;
+  // Mutable: filled lazily (below), each block once under its call_once.
   mutable std::vector<Plane> plane;   // [it * ny + iy]
   mutable std::vector<Level> levels;  // [(it * ny + iy) * kOverlaps + ip]
   // Filled lazily, kBlock nodes of a roll row at a time, the first time a
@@ -97,12 +98,14 @@ struct WheelRailContact::Table {
     double w[4];
     double fu, ft;
   };
-  bool cell(double y, double t, Cell& c) const {
-    const double u = (y - kShiftMin) / kShiftStep;
-    const double v = (t + kRollMax) / kRollStep;
-    if (!(u >= 0 && u < double(ny - 1) && v >= 0 && v < double(nt - 1))) return false;
-    const int iy = int(u), it = int(v);
-    const double fy = u - iy, ft = v - it;
+  // The cell around the grid point (u, t); false outside the grid or where
+  // a node is not over the rail head.
+  bool cell(double u, double t, Cell& c) const {
+    const double gu = (u - kShiftMin) / kShiftStep;
+    const double gt = (t + kRollMax) / kRollStep;
+    if (!(gu >= 0 && gu < double(ny - 1) && gt >= 0 && gt < double(nt - 1))) return false;
+    const int iy = int(gu), it = int(gt);
+    const double fy = gu - iy, ft = gt - it;
     ensure(it, iy);
     ensure(it, iy + 1);
     ensure(it + 1, iy);
@@ -170,7 +173,10 @@ void WheelRailContact::fill_table(const Table& t, int it, int first) const {
   // Only this block's nodes are written, once, before any reader of them
   // passes its call_once.
   double overlaps[kOverlaps];
-  for (int l = 0; l < kOverlaps; ++l) overlaps[l] = kMaxOverlap * std::pow(double(l) / (kOverlaps - 1), 2);
+  for (int l = 0; l < kOverlaps; ++l) {
+    const double q = double(l) / (kOverlaps - 1);
+    overlaps[l] = kMaxOverlap * q * q;
+  }
   const double w = wheel_origin_y_[0];
   WheelContact wc[kOverlaps + 1];
   for (int iy = first; iy < std::min(first + Table::kBlock, t.ny); ++iy) {
@@ -290,8 +296,8 @@ bool WheelRailContact::table_patches(int i, const Vec3& p, const Mat3& rotation,
   // The overlap ladder: between rungs l and l + 1.
   const double rung = (kOverlaps - 1) * std::sqrt((top - z) / kMaxOverlap);
   const int l = int(rung);
-  const double lo_p = kMaxOverlap * std::pow(double(l) / (kOverlaps - 1), 2);
-  const double hi_p = kMaxOverlap * std::pow(double(l + 1) / (kOverlaps - 1), 2);
+  const double ql = double(l) / (kOverlaps - 1), qh = double(l + 1) / (kOverlaps - 1);
+  const double lo_p = kMaxOverlap * ql * ql, hi_p = kMaxOverlap * qh * qh;
   const double fp = (top - z - lo_p) / (hi_p - lo_p);  // linear in the overlap between the rungs
   if (l + 1 >= kOverlaps) return false;
   const Table::Level* lv[8];
