@@ -27,6 +27,9 @@ double vehicle_speed(const World& world) {
 TimeSeriesRecorder::TimeSeriesRecorder(const Scenario& scenario, const World& world, std::ostream& out)
     : scenario_(scenario), out_(out), rows_(&out) {
   for (size_t i = 0; i < world.bodies().size(); ++i) bodies_.push_back({int(i)});
+  wheelsets_ = world.bodies_with_role(BodyRole::Wheelset);
+  for (const BodyId id : wheelsets_)
+    for (const char* side : {".left", ".right"}) wheel_names_.push_back(world.bodies()[size_t(id.index)].name + side);
   const auto cars = world.bodies_with_role(BodyRole::CarBody);
   reference_ = cars.empty() ? world.bodies_with_role(BodyRole::BogieFrame).front() : cars.front();
   const VehicleLayout layout = layout_vehicle(scenario);
@@ -99,7 +102,7 @@ void TimeSeriesRecorder::sample(const World& world) {
     for (int k = 0; k < 3; ++k) put(s.acceleration[k]);
   }
 
-  const auto ws = world.bodies_with_role(BodyRole::Wheelset);
+  const std::vector<BodyId>& ws = wheelsets_;
   for (size_t k = 0; k < ws.size(); ++k) {
     const std::string& name = world.bodies()[size_t(ws[k].index)].name;
     maxima_.wheelset_lateral_displacement.offer(std::abs(world.state(ws[k]).position.y()), t, name);
@@ -110,7 +113,7 @@ void TimeSeriesRecorder::sample(const World& world) {
       put(w.vertical_force);
       put(w.lateral_force);
       put(w.contact_angle);
-      const std::string wheel = name + (side == 0 ? ".left" : ".right");
+      const std::string& wheel = wheel_names_[2 * k + size_t(side)];
       maxima_.wheel_normal_force.offer(w.normal_force, t, wheel);
       maxima_.wheel_lateral_force.offer(std::abs(w.lateral_force), t, wheel);
       if (w.vertical_force > 0)
@@ -176,7 +179,7 @@ void TimeSeriesRecorder::breach(const std::string& what, double t) {
 
 void TimeSeriesRecorder::measure_clearance(const World& world, double t) {
   const WheelsetSpec& spec = scenario_.vehicle.wheelset;
-  const auto ws = world.bodies_with_role(BodyRole::Wheelset);
+  const std::vector<BodyId>& ws = wheelsets_;
   for (size_t w = 0; w < faces_.size(); ++w) {
     WallClearance& c = maxima_.dcp_clearance[w];
     for (const Face& f : faces_[w]) {
