@@ -390,11 +390,11 @@ void WheelRailContact::scan_patches(int i, const Vec3& p, const Mat3& rotation, 
   patches_from_scan(i, sc, wc);
 }
 
-double WheelRailContact::scan_levels(const Vec3& p, const Mat3& rotation, const double* overlaps, int count,
-                                     WheelContact* out) const {
+WheelRailContact::ScanTop WheelRailContact::scan_levels(const Vec3& p, const Mat3& rotation, const double* overlaps,
+                                                        int count, WheelContact* out) const {
   Scan sc;
   scan_wheel(0, p, rotation, sc);
-  if (!std::isfinite(sc.min_gap)) return sc.min_gap;
+  if (!std::isfinite(sc.min_gap)) return {sc.min_gap, sc.min_gap, sc.flange_gap};
   // The smallest gap refined between its samples (as the patches refine
   // their overlaps): the vertex of the parabola through the deepest sample
   // and its neighbours.
@@ -404,6 +404,7 @@ double WheelRailContact::scan_levels(const Vec3& p, const Mat3& rotation, const 
   double refined = sc.gap[kd];
   if (const double t = vertex_offset(sc.gap, sc.n, kd); t != 0)
     refined -= 0.25 * (sc.gap[kd - 1] - sc.gap[kd + 1]) * t;
+  if (count == 0) return {refined, sc.min_gap, sc.flange_gap};
   // The local normals do not depend on the height: once for every rung.
   local_normals(1.0, sc.k0, sc.k1, sc);
   sc.angles_ready = true;
@@ -420,7 +421,7 @@ double WheelRailContact::scan_levels(const Vec3& p, const Mat3& rotation, const 
     wc.flange_gap = sc.flange_gap + shift;
     if (wc.min_gap < 0) patches_from_scan(0, sc, wc);
   }
-  return refined;
+  return {refined, sc.min_gap, sc.flange_gap};
 }
 
 // Normal of each sample in [lo, hi]: the bisector of the wheel's and the
@@ -521,13 +522,6 @@ void WheelRailContact::patches_from_scan(int i, Scan& sc, WheelContact& wc) cons
     cp.overlap = dmax;
     cp.rolling_radius = r0 + w;
   }
-}
-
-bool WheelRailContact::scan_geometry(int wheel, const Vec3& position, const Mat3& rotation,
-                                     WheelContact& out) const {
-  out = WheelContact{};
-  scan_patches(wheel, position, rotation, true, out);
-  return true;
 }
 
 void WheelRailContact::patch_forces(const WheelsetState& st, double speed, double dir, double dt,

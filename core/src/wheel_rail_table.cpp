@@ -47,6 +47,10 @@ constexpr double kRollMax = 0.01, kRollStep = 1e-3;                            /
 // wagon's static overlap is 0.03 mm: rungs 12 um apart there).
 constexpr double kMaxOverlap = 0.75e-3;  // [m]
 constexpr int kOverlaps = 24;
+constexpr double rung_overlap(int l) {
+  const double q = double(l) / (kOverlaps - 1);
+  return kMaxOverlap * q * q;
+}
 // A patch is blended over a cell's nodes unless both its point and its
 // angle spread over them by more than these (a jump of the contact, not
 // the fast but continuous travel of a conformal tread patch, whose point
@@ -173,12 +177,9 @@ void WheelRailContact::fill_table(const Table& t, int it, int first) const {
   // Only this block's nodes are written, once, before any reader of them
   // passes its call_once.
   double overlaps[kOverlaps];
-  for (int l = 0; l < kOverlaps; ++l) {
-    const double q = double(l) / (kOverlaps - 1);
-    overlaps[l] = kMaxOverlap * q * q;
-  }
+  for (int l = 0; l < kOverlaps; ++l) overlaps[l] = rung_overlap(l);
   const double w = wheel_origin_y_[0];
-  WheelContact wc[kOverlaps + 1];
+  WheelContact wc[kOverlaps];
   for (int iy = first; iy < std::min(first + Table::kBlock, t.ny); ++iy) {
     // The left wheel rolled so that axle.z = tr and shifted towards its
     // flange (to +y) so that its tape circle's lowest point is u from the
@@ -193,7 +194,8 @@ void WheelRailContact::fill_table(const Table& t, int it, int first) const {
     Mat3 r;
     pose(0, 0, p, r);
     Table::Plane& pl = t.plane[std::size_t(it * t.ny + iy)];
-    const double refined = scan_levels(p, r, overlaps, kOverlaps, wc);
+    const ScanTop top = scan_levels(p, r, overlaps, kOverlaps, wc);
+    const double refined = top.refined_gap;
     if (!std::isfinite(refined)) continue;
     // The slopes of the top's height by central differences (it is
     // interpolated as a cubic in u and in t: in flange contact it climbs
@@ -202,14 +204,12 @@ void WheelRailContact::fill_table(const Table& t, int it, int first) const {
       Vec3 q;
       Mat3 rq;
       pose(du, dt, q, rq);
-      return -scan_levels(q, rq, overlaps, 0, wc + kOverlaps);
+      return -scan_levels(q, rq, overlaps, 0, nullptr).refined_gap;
     };
     const double hu = kShiftStep * 1e-2, ht = kRollStep * 1e-2;
     const double slope_u = (height_at(hu, 0) - height_at(-hu, 0)) / (2 * hu);
     const double slope_t = (height_at(0, ht) - height_at(0, -ht)) / (2 * ht);
     if (!std::isfinite(slope_u) || !std::isfinite(slope_t)) continue;
-    WheelContact top;
-    scan_patches(0, p, r, false, top);
     pl.valid = true;
     pl.height = -refined;
     pl.slope = slope_u;
@@ -296,8 +296,7 @@ bool WheelRailContact::table_patches(int i, const Vec3& p, const Mat3& rotation,
   // The overlap ladder: between rungs l and l + 1.
   const double rung = (kOverlaps - 1) * std::sqrt((top - z) / kMaxOverlap);
   const int l = int(rung);
-  const double ql = double(l) / (kOverlaps - 1), qh = double(l + 1) / (kOverlaps - 1);
-  const double lo_p = kMaxOverlap * ql * ql, hi_p = kMaxOverlap * qh * qh;
+  const double lo_p = rung_overlap(l), hi_p = rung_overlap(l + 1);
   const double fp = (top - z - lo_p) / (hi_p - lo_p);  // linear in the overlap between the rungs
   if (l + 1 >= kOverlaps) return false;
   const Table::Level* lv[8];

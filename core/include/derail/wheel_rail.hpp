@@ -237,7 +237,6 @@ class WheelRailContact {
   // The geometry the table gives for a wheel (false: outside the table, or
   // no table); exposed for the tests that hold it against the scan.
   bool table_geometry(int wheel, const Vec3& position, const Mat3& rotation, WheelContact& out) const;
-  bool scan_geometry(int wheel, const Vec3& position, const Mat3& rotation, WheelContact& out) const;
 
  private:
   struct Scan;   // per-wheel sampling of the gap function (wheel_rail.cpp)
@@ -254,10 +253,14 @@ class WheelRailContact {
   void local_normals(double sigma, int lo, int hi, Scan& scan) const;
   // The left wheel at a pose lowered until its smallest gap, refined
   // between samples, is -overlaps[l] [m] for each l in turn: out[l] gets
-  // the scan's patches (one scan for all). Returns that refined gap at the
-  // pose itself (+infinity when the wheel is not over its rail head).
-  double scan_levels(const Vec3& position, const Mat3& rotation, const double* overlaps, int count,
-                     WheelContact* out) const;
+  // the scan's patches (one scan for all). Returns the pose's own gaps: that
+  // refined one and the scan's min_gap and flange_gap (+infinity when the
+  // wheel is not over its rail head).
+  struct ScanTop {
+    double refined_gap, min_gap, flange_gap;
+  };
+  ScanTop scan_levels(const Vec3& position, const Mat3& rotation, const double* overlaps, int count,
+                      WheelContact* out) const;
   bool table_patches(int wheel, const Vec3& position, const Mat3& rotation, bool want_patches,
                      WheelContact& out) const;
   // Normal and creep forces of a patch from its geometry and the motion.
