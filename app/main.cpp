@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <optional>
 #include <iomanip>
 #include <iostream>
 #include <string>
@@ -25,6 +27,8 @@
 #include "derail/render.hpp"
 #include "derail/run.hpp"
 #include "derail/scenario_load.hpp"
+#include "derail/stability.hpp"
+#include "derail/units.hpp"
 
 namespace {
 
@@ -62,6 +66,12 @@ commands:
         the study's figures, the runs in DIR/runs/ and plots in DIR/plots/.
         --scenarios: where bogie-27kmh-derail.yaml is (default: this
         source tree's scenarios/).
+  stability SCENARIO --out DIR --from V --to V [--deceleration A] [--offset Y] [--force] [--set KEY=VALUE]... [--quiet]
+        the nonlinear critical speed by a ramp-down (docs/stability.md):
+        every wheelset started Y (default 5 mm) off centre at speed V, held
+        there 3 s, then decelerated by A (default 1 m/s^2) to the --to speed;
+        the critical speed is where the hunting dies out. Writes the run into
+        DIR (no frames) with DIR/stability.csv and DIR/stability.png.
   sweep SWEEP --out DIR [--jobs N] [--shard I/N] [--force] [--no-plot] [--stop-after K] [--quiet]
         run every case of a parameter sweep (docs/sweeps.md), each in its own
         world, on N threads: DIR/cases/NNNN/ (a run each, no frames),
@@ -126,6 +136,8 @@ struct Args {
   std::string cameras_file;          // --cameras: a scenario whose cameras to use
   std::string gl;                    // --gl
   int msaa = 1;                      // --msaa
+  // Stability: the ramp-down's quantities, as written.
+  std::string from, to, deceleration, offset;
 };
 
 class UsageError : public std::runtime_error {
@@ -173,6 +185,10 @@ Args parse_args(int argc, char** argv) {
         throw UsageError(std::string("--gl: ") + e.what());
       }
     }
+    else if (s == "--from") a.from = next();
+    else if (s == "--to") a.to = next();
+    else if (s == "--deceleration") a.deceleration = next();
+    else if (s == "--offset") a.offset = next();
     else if (s == "--force") a.force = true;
     else if (s == "--quiet") a.quiet = true;
     else if (s == "--set") a.overrides.push_back(derail::parse_override(next()));
@@ -312,6 +328,81 @@ int cmd_run(const Args& a) {
   return render_status;
 }
 
+// --from "450 km/h": a quantity of an option, or a usage error naming it.
+double option_quantity(const std::string& option, const std::string& text, const derail::Dimension& d) {
+  std::string error;
+  const std::optional<double> v = derail::parse_quantity_as(text, d, &error);
+  if (!v) throw UsageError(option + " '" + text + "': " + error);
+  return *v;
+}
+
+int cmd_stability(const Args& a) {
+  if (a.positional.size() != 1) throw UsageError("stability takes one SCENARIO");
+  if (a.out.empty()) throw UsageError("stability needs --out DIR");
+  if (a.from.empty() || a.to.empty()) throw UsageError("stability needs --from V and --to V");
+  derail::RampDown ramp;
+  ramp.from = option_quantity("--from", a.from, derail::dim::velocity);
+  ramp.to = option_quantity("--to", a.to, derail::dim::velocity);
+  if (!a.deceleration.empty()) ramp.deceleration = option_quantity("--deceleration", a.deceleration, derail::dim::acceleration);
+  if (!a.offset.empty()) ramp.offset = option_quantity("--offset", a.offset, derail::dim::length);
+  if (!(ramp.to < ramp.from)) throw UsageError("--to must be below --from");
+  if (!(ramp.to > 0)) throw UsageError("--to must be above 0 km/h");
+  if (!(ramp.deceleration > 0)) throw UsageError("--deceleration must be above 0 m/s^2");
+  const derail::Scenario base = derail::load_scenario(a.positional[0], a.overrides, a.limits);
+  std::vector<derail::Override> overrides = a.overrides;
+  for (const derail::Override& o : derail::ramp_down_overrides(base, ramp)) overrides.push_back(o);
+  const derail::Scenario sc = derail::load_scenario(a.positional[0], overrides, a.limits);
+  derail::RunOptions o;
+  o.out_dir = a.out;
+  o.force = a.force;
+  o.progress = !a.quiet && isatty(STDERR_FILENO);
+  o.stop = &g_stop;
+  install_stop_handlers();
+  const derail::RunResult r = derail::run_scenario(sc, o);
+  if (r.status != "completed") {
+    std::cerr << "derail: " << r.message << "\n";
+    return r.status == "unstable" ? kUnstable : kSignalBase + g_stop.load();
+  }
+  const derail::RunningStability& st = r.stability;
+  std::string csv = "speed_kmh,amplitude_mm,leading_mm\n";
+  for (const derail::AmplitudeBin& b : st.amplitude) {
+    derail::append_number(csv, b.speed * 3.6);
+    csv += ',';
+    derail::append_number(csv, b.amplitude * 1e3);
+    csv += ',';
+    derail::append_number(csv, b.leading * 1e3);
+    csv += '\n';
+  }
+  const std::filesystem::path dir(a.out);
+  {
+    std::ofstream f(dir / "stability.csv", std::ios::binary);
+    f << csv;
+    if (!f.flush()) throw std::runtime_error("cannot write " + (dir / "stability.csv").string());
+  }
+  const double critical_kmh = st.ramp == "found" ? st.critical_speed * 3.6 : 0.0;
+  derail_app::plot_stability(a.out, critical_kmh);
+  if (!a.quiet) {
+    std::cout << std::fixed << std::setprecision(1) << "derail stability: " << sc.name << ", ramp-down from "
+              << st.start_speed * 3.6 << " to " << st.end_speed * 3.6 << " km/h at " << ramp.deceleration
+              << " m/s^2, every wheelset started " << ramp.offset * 1e3 << " mm off centre\n";
+    if (st.ramp == "found")
+      std::cout << "  critical speed " << critical_kmh << " km/h: the hunting of " << st.critical_wheelset
+                << " died out at t = " << std::setprecision(2) << st.critical_time << " s\n";
+    else if (st.ramp == "unsettled")
+      std::cout << "  the hunting was still dying out at the end of the " << ramp.hold
+                << " s hold: no limit cycle at the start speed yet (start higher, or with a larger --offset)\n";
+    else if (st.ramp == "stable")
+      std::cout << "  no hunting at the start speed: the critical speed lies above " << st.start_speed * 3.6
+                << " km/h (start higher, or with a larger --offset)\n";
+    else
+      std::cout << "  still hunting at the end: the critical speed lies below " << st.end_speed * 3.6
+                << " km/h (end lower)\n";
+    std::cout << "  " << (dir / "stability.csv").string() << ", " << (dir / "stability.png").string() << "\n";
+    std::cout.unsetf(std::ios::floatfield);
+  }
+  return kOk;
+}
+
 int cmd_render(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("render takes one RUN_DIR");
   if (!a.out.empty()) throw UsageError("render writes into RUN_DIR/frames (no --out)");
@@ -430,6 +521,7 @@ int main(int argc, char** argv) {
     if (a.command == "render") return cmd_render(a);
     if (a.command == "plot") return cmd_plot(a);
     if (a.command == "validate") return cmd_validate(a);
+    if (a.command == "stability") return cmd_stability(a);
     if (a.command == "help" || a.command == "--help" || a.command == "-h") {
       std::cout << usage();
       return kOk;

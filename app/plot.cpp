@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -337,6 +338,26 @@ std::vector<std::string> plot_sweep(const std::string& sweep_dir, const std::vec
   write_text(out / "sweep.gp", gp);
   run_gnuplot(out / "sweep.gp");
   return pngs;
+}
+
+void plot_stability(const std::string& dir, double critical_speed_kmh) {
+  const fs::path d(dir);
+  const std::string csv = quote((d / "stability.csv").string());
+  std::string gp = "set datafile separator ','\nset grid\nset key top left\n";
+  gp += "set terminal pngcairo size 1200,600 noenhanced\n";
+  gp += "set output " + quote((d / "stability.png").string()) + "\n";
+  gp += "set title 'Ramp-down: hunting amplitude against speed'\n";
+  gp += "set xlabel 'speed [km/h]'\nset ylabel 'largest wheelset |y| in 1 km/h [mm]'\n";
+  if (critical_speed_kmh > 0) {
+    char at[64];
+    std::snprintf(at, sizeof at, "%.1f", critical_speed_kmh);
+    gp += std::string("set arrow from ") + at + ", graph 0 to " + at + ", graph 1 nohead dashtype 2\n";
+    gp += std::string("set label 'critical speed ") + at + " km/h' at " + at + ", graph 0.95 left offset 1,0\n";
+  }
+  gp += "plot " + csv + " using 1:2 with lines title 'any wheelset', " + csv +
+        " using 1:3 with lines title 'leading wheelset'\nset output\n";
+  write_text(d / "stability.gp", gp);
+  run_gnuplot(d / "stability.gp");
 }
 
 }  // namespace derail_app

@@ -30,4 +30,10 @@ std::vector<std::string> plot_run(const std::string& run_dir, const std::string&
 std::vector<std::string> plot_sweep(const std::string& sweep_dir, const std::vector<std::string>& parameters,
                                     const std::vector<derail::SweepRow>& rows);
 
+// The ramp-down's hunting amplitude against speed (docs/stability.md):
+// DIR/stability.png from DIR/stability.csv (speed [km/h], largest |y| of any
+// wheelset and of the leading one [mm]), the critical speed marked when one
+// was found; the script DIR/stability.gp.
+void plot_stability(const std::string& dir, double critical_speed_kmh);
+
 }  // namespace derail_app

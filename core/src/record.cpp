@@ -81,6 +81,10 @@ TimeSeriesRecorder::TimeSeriesRecorder(const Scenario& scenario, const World& wo
     if (walls_.empty() || walls_.back() != c.wall) walls_.push_back(c.wall);
   for (const std::string& w : walls_) h += "," + w + ".force";
   for (const CouplerState& c : world.couplers()) h += "," + c.name + ".coupler_force";
+  for (const SecondaryState& s : world.secondaries())
+    for (const char* q : {"air_spring_left_compression", "air_spring_right_compression", "yaw_damper_left_force",
+                          "yaw_damper_right_force", "lateral_damper_force"})
+      h += "," + s.name + "." + q;
   out_ << h << '\n';
   maxima_.initial_speed = maxima_.final_speed = maxima_.min_speed = vehicle_speed(world);
 }
@@ -138,6 +142,10 @@ void TimeSeriesRecorder::sample(const World& world) {
     maxima_.coupler_tension.offer(c.force, t, c.name);
     maxima_.coupler_compression.offer(-c.force, t, c.name);
   }
+  for (const SecondaryState& s : world.secondaries())
+    for (const double v : {s.air_spring_compression[0], s.air_spring_compression[1], s.yaw_damper_force[0],
+                           s.yaw_damper_force[1], s.lateral_damper_force})
+      put(v);
   const BodyState ref = world.state(reference_);
   const std::string& ref_name = world.bodies()[size_t(reference_.index)].name;
   // Lateral deviation: wheelsets, then the body's front, centre and rear.

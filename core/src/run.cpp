@@ -188,6 +188,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& o) {
   std::ofstream in_csv(in_tmp, std::ios::binary);
   if (!in_csv) throw std::runtime_error("cannot write " + in_tmp.string());
   InstrumentRecorder instruments(sc, world, &in_csv);
+  StabilityRecorder stability(sc, world);
   // The pose log for the renderer, at the cameras' frame rate in whole steps.
   std::optional<TimedObserver> renderer;
   if (o.pose_observer != nullptr) renderer.emplace(o.pose_observer);
@@ -204,6 +205,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& o) {
   Progress progress(o.progress, double(total) * dt);
   recorder.sample(world);
   instruments.observe(world);
+  stability.observe(world);
   poses.sample(world);
   r.status = "completed";
   try {
@@ -222,6 +224,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& o) {
       r.step_wall_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count();
       if (world.step_count() % every == 0) recorder.sample(world);
       instruments.observe(world);
+      stability.observe(world);
       if (world.step_count() % pose_every == 0) poses.sample(world);
       if ((world.step_count() & 255) == 0)
         progress.update(world.time(), std::chrono::duration<double>(
@@ -240,6 +243,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& o) {
   recorder.flush();
   instruments.flush();
   r.maxima = recorder.maxima();
+  r.stability = stability.result();
   r.events = world.events();
   r.load_cells = world.load_cells();
   r.damage = world.damage();
@@ -278,6 +282,35 @@ std::string events_csv(const std::vector<Event>& events) {
     out += '\n';
   }
   return out;
+}
+
+// The "running_stability" block (docs/stability.md).
+void running_stability_json(JsonWriter& j, const RunningStability& st) {
+  auto peak = [&j](const char* key, const WindowPeak& p) {
+    j.begin_object(key);
+    if (p.valid) j.value("value", p.value).value("time", p.time).value("speed", p.speed).value("where", p.subject);
+    else j.value("value", std::nan(""));  // null: the run is shorter than the window
+    j.end_object();
+  };
+  j.begin_object("running_stability");
+  j.value("axle_load", st.axle_load).value("bogie_mass", st.bogie_mass);
+  peak("sum_y_rms_2m", st.sum_y_rms_short);
+  peak("sum_y_rms_100m", st.sum_y_rms_long);
+  j.value("sum_y_rms_limit", st.sum_y_rms_limit);
+  peak("frame_lateral_acceleration_rms_100m", st.frame_acceleration_rms);
+  j.value("frame_lateral_acceleration_rms_limit", st.frame_acceleration_rms_limit);
+  peak("frame_lateral_acceleration_peak", st.frame_acceleration_peak);
+  j.value("frame_lateral_acceleration_peak_limit", st.frame_acceleration_peak_limit);
+  j.begin_object("ramp_down");
+  j.value("deceleration", st.deceleration).value("result", st.ramp);
+  if (st.ramp != "none") {
+    j.value("hold", st.hold).value("start_speed", st.start_speed).value("end_speed", st.end_speed);
+    j.value("hunting_threshold", kHuntingThreshold);
+  }
+  if (st.ramp == "found")
+    j.value("critical_speed", st.critical_speed).value("time", st.critical_time).value("wheelset", st.critical_wheelset);
+  j.end_object();
+  j.end_object();
 }
 
 std::string summary_json(const Scenario& sc, const RunResult& r) {
@@ -388,6 +421,7 @@ std::string summary_json(const Scenario& sc, const RunResult& r) {
   }
   j.end_array();
   if (!sc.instruments.empty()) instruments_json(j, sc, r);
+  running_stability_json(j, r.stability);
   j.begin_object("containment");
   j.value("contained", r.maxima.contained());
   j.begin_array("breaches");

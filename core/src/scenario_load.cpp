@@ -23,6 +23,7 @@
 #include <optional>
 #include <sstream>
 #include <system_error>
+#include <type_traits>
 #include <utility>
 
 #include <yaml-cpp/eventhandler.h>
@@ -327,6 +328,8 @@ std::string format_bound(double v, const Dimension& d) {
 enum class Need { optional, required };
 constexpr Need kRequired = Need::required;
 
+class Writer;  // the archive that writes resolved_scenario_yaml
+
 template <class A>
 void serialize(A& a, Inertia& x) {
   a.quantity("ixx", x.ixx, dim::inertia, kRequired);
@@ -499,6 +502,40 @@ void serialize(A& a, BodyBogieLinkSpec& x) {
 }
 
 template <class A>
+void serialize(A& a, AirSpringSpec& x) {
+  a.quantity("spacing", x.spacing, dim::length);
+  a.quantity("height", x.height, dim::length);
+  a.quantity("vertical_stiffness", x.vertical_stiffness, dim::stiffness);
+  a.quantity("lateral_stiffness", x.lateral_stiffness, dim::stiffness);
+  a.quantity("longitudinal_stiffness", x.longitudinal_stiffness, dim::stiffness);
+  a.quantity("vertical_damping", x.vertical_damping, dim::damping);
+  a.quantity("lateral_damping", x.lateral_damping, dim::damping);
+  a.quantity("longitudinal_damping", x.longitudinal_damping, dim::damping);
+  a.quantity("vertical_travel", x.vertical_travel, dim::length);
+  a.quantity("lateral_clearance", x.lateral_clearance, dim::length);
+  a.quantity("stop_stiffness", x.stop_stiffness, dim::stiffness);
+}
+
+template <class A>
+void serialize(A& a, DamperSpec& x) {
+  a.quantity("damping", x.damping, dim::damping, kRequired);
+  a.quantity("series_stiffness", x.series_stiffness, dim::stiffness);
+  a.quantity("blow_off_force", x.blow_off_force, dim::force);
+  a.quantity("blow_off_damping", x.blow_off_damping, dim::damping);
+  a.quantity("spacing", x.spacing, dim::length);
+  a.quantity("height", x.height, dim::length);
+}
+
+template <class A>
+void serialize(A& a, SecondarySuspensionSpec& x) {
+  a.mapping("air_springs", x.air_springs);
+  a.quantity("traction_stiffness", x.traction_stiffness, dim::stiffness);
+  a.quantity("anti_roll_stiffness", x.anti_roll_stiffness, dim::rotational_stiffness);
+  a.optional_mapping("lateral_damper", x.lateral_damper);
+  a.optional_mapping("yaw_dampers", x.yaw_dampers);
+}
+
+template <class A>
 void serialize(A& a, BodySpec& x) {
   a.quantity("mass", x.mass, dim::mass, kRequired);
   a.mapping("inertia", x.inertia);
@@ -507,7 +544,9 @@ void serialize(A& a, BodySpec& x) {
   a.quantity("length", x.length, dim::length);
   a.quantity("width", x.width, dim::length);
   a.quantity("height", x.height, dim::length);
-  a.mapping("link", x.link);
+  // A body on a secondary suspension has no pivot link: it is not written.
+  if (!(std::is_same_v<A, Writer> && x.secondary)) a.mapping("link", x.link);
+  a.optional_mapping("secondary", x.secondary);
 }
 
 template <class A>
@@ -520,6 +559,8 @@ void serialize(A& a, VehicleSpec& x) {
   a.mapping("wheelset", x.wheelset);
   a.quantity("initial_lateral_offset", x.initial_lateral_offset, dim::length);
   a.quantity("initial_lateral_velocity", x.initial_lateral_velocity, dim::velocity);
+  a.quantity("deceleration", x.deceleration, dim::acceleration);
+  a.quantity("deceleration_start", x.deceleration_start, dim::time);
 }
 
 template <class A>
@@ -1506,6 +1547,52 @@ void validate_expect(const Scenario& s, const Validator& v) {
   }
 }
 
+// A damper at key path `p`; `yaw`: a pair that needs its spacing.
+void validate_damper(const Validator& v, const std::string& p, const DamperSpec& d, bool yaw) {
+  v.positive(p + ".damping", d.damping, dim::damping);
+  v.non_negative(p + ".series_stiffness", d.series_stiffness, dim::stiffness);
+  v.non_negative(p + ".blow_off_force", d.blow_off_force, dim::force);
+  v.non_negative(p + ".blow_off_damping", d.blow_off_damping, dim::damping);
+  if (d.blow_off_damping > 0 && !(d.blow_off_force > 0))
+    v.fail_at(p + ".blow_off_damping", "needs blow_off_force > 0 (the damping above the blow-off force)");
+  if (d.blow_off_force > 0 && d.blow_off_damping > d.damping)
+    v.out_of_range(p + ".blow_off_damping", d.blow_off_damping, dim::damping,
+                   "blow_off_damping <= damping = " + format_bound(d.damping, dim::damping));
+  if (yaw) v.positive(p + ".spacing", d.spacing, dim::length);
+  else if (d.spacing != 0)
+    v.fail_at(p + ".spacing", "a lateral damper acts at the bogie centre and has no spacing");
+  v.positive(p + ".height", d.height, dim::length);
+}
+
+// A car body's secondary suspension at key path `p` (its bogies' spec at `gp`).
+void validate_secondary(const Validator& v, const std::string& p, const SecondarySuspensionSpec& s,
+                        const std::string& gp, const BogieSpec& bg) {
+  using dim::length;
+  const AirSpringSpec& a = s.air_springs;
+  const std::string ap = p + ".air_springs";
+  v.positive(ap + ".spacing", a.spacing, length);
+  // The springs stand above the frame's top: a spring inside the frame's
+  // box would act where no real spring can be.
+  const double frame_top = bg.frame.cg_height + bg.frame.height / 2;
+  if (!(a.height >= frame_top))
+    v.out_of_range(ap + ".height", a.height, length,
+                   "height >= the top of the bogie frame, " + gp + ".frame.cg_height + height / 2 = " +
+                       format_bound(frame_top, length));
+  v.positive(ap + ".vertical_stiffness", a.vertical_stiffness, dim::stiffness);
+  v.non_negative(ap + ".lateral_stiffness", a.lateral_stiffness, dim::stiffness);
+  v.non_negative(ap + ".longitudinal_stiffness", a.longitudinal_stiffness, dim::stiffness);
+  v.non_negative(ap + ".vertical_damping", a.vertical_damping, dim::damping);
+  v.non_negative(ap + ".lateral_damping", a.lateral_damping, dim::damping);
+  v.non_negative(ap + ".longitudinal_damping", a.longitudinal_damping, dim::damping);
+  v.positive(ap + ".vertical_travel", a.vertical_travel, length);
+  v.positive(ap + ".lateral_clearance", a.lateral_clearance, length);
+  v.positive(ap + ".stop_stiffness", a.stop_stiffness, dim::stiffness);
+  v.positive(p + ".traction_stiffness", s.traction_stiffness, dim::stiffness);
+  v.non_negative(p + ".anti_roll_stiffness", s.anti_roll_stiffness, dim::rotational_stiffness);
+  if (s.lateral_damper) validate_damper(v, p + ".lateral_damper", *s.lateral_damper, false);
+  if (s.yaw_dampers) validate_damper(v, p + ".yaw_dampers", *s.yaw_dampers, true);
+}
+
 // A car body at key path `bp` (its bogies' spec at `gp`).
 void validate_body(const Validator& v, const std::string& bp, const BodySpec& b,
                    const std::string& gp, const BogieSpec& bg) {
@@ -1535,6 +1622,11 @@ void validate_body(const Validator& v, const std::string& bp, const BodySpec& b,
   v.non_negative(bp + ".link.side_bearer_gap", l.side_bearer_gap, length);
   v.non_negative(bp + ".link.pivot_yaw_damping", l.pivot_yaw_damping,
                  dim::rotational_damping);
+  if (b.secondary) {
+    if (v.present(bp + ".link"))
+      v.fail_at(bp + ".link", "a body with a secondary suspension has no centre pivot or side bearers (expected link or secondary, not both)");
+    validate_secondary(v, bp + ".secondary", *b.secondary, gp, bg);
+  }
 }
 
 // A bogie spec at key path `gp`.
@@ -1669,6 +1761,13 @@ void validate_train(const Scenario& s, const Validator& v) {
       v.fail_at(p + ".body", "missing (expected a car body here or in vehicle.body)");
     if (c.body) validate_body(v, p + ".body", *c.body, gp, bg);
     else if (c.bogie) validate_body(v, "vehicle.body", *veh.body, gp, bg);
+    // A Jacobs bogie's air springs carry both bodies, hung one on the
+    // other: either both have a secondary suspension or neither.
+    const auto secondary_of = [&](const CarSpec& car) { return (car.body ? *car.body : *veh.body).secondary.has_value(); };
+    if (i > 0 && c.articulated && secondary_of(c) != secondary_of(t.cars[i - 1]))
+      v.fail_at(p + ".articulated", std::string("shares a Jacobs bogie with a car ") +
+                                        (secondary_of(c) ? "without" : "with") +
+                                        " a secondary suspension (expected both cars with one, or neither)");
   }
   const CouplerSpec& k = t.coupler;
   v.positive("train.coupler.gap", k.gap, length);
@@ -1760,6 +1859,11 @@ void validate(const Scenario& s, const ReadContext& ctx) {
   // Vehicle.
   const VehicleSpec& veh = s.vehicle;
   v.range("vehicle.speed", veh.speed, dim::velocity, 0.0, false, 150.0, false);
+  v.range("vehicle.deceleration", veh.deceleration, dim::acceleration, 0.0, false, 5.0, false);
+  v.range("vehicle.deceleration_start", veh.deceleration_start, dim::time, 0.0, false, s.simulation.duration, true);
+  if (veh.deceleration > 0 && veh.speed - veh.deceleration * (s.simulation.duration - veh.deceleration_start) < 0)
+    v.fail_at("vehicle.deceleration", "stops the vehicle " + format_bound(veh.speed / veh.deceleration, dim::time) +
+                                          " after it starts, within simulation.duration (expected a speed > 0 throughout)");
   // A kick, not a teleport: beyond ~50 mm the wheels no longer stand on the rails.
   v.range("vehicle.initial_lateral_offset", veh.initial_lateral_offset, length, -0.05, false,
           0.05, false);

@@ -69,4 +69,47 @@ double ProgressiveSpring::compression_for(double target) const {
   return x + (target - f) / solid_stiffness_;
 }
 
+Vec3 air_spring_force(const AirSpringSpec& a, double static_compression, const Vec3& d, const Vec3& dv) {
+  const double c = static_compression - d.z();
+  const double over = c - (static_compression + a.vertical_travel);  // onto the emergency spring
+  const double fz = a.vertical_stiffness * c - a.vertical_damping * dv.z() + (over > 0 ? a.stop_stiffness * over : 0.0);
+  return {-a.longitudinal_stiffness * d.x() - a.longitudinal_damping * dv.x(),
+          -a.lateral_stiffness * d.y() - a.lateral_damping * dv.y(), std::max(0.0, fz)};
+}
+
+double air_spring_energy(const AirSpringSpec& a, double static_compression, const Vec3& d) {
+  const double c = std::max(0.0, static_compression - d.z());
+  const double over = std::max(0.0, c - static_compression - a.vertical_travel);
+  return 0.5 * (a.vertical_stiffness * c * c + a.stop_stiffness * over * over +
+                a.longitudinal_stiffness * d.x() * d.x() + a.lateral_stiffness * d.y() * d.y());
+}
+
+SeriesDamper::SeriesDamper(const DamperSpec& spec)
+    : c_(spec.damping), k_(spec.series_stiffness), f_blow_(spec.blow_off_force), c_blow_(spec.blow_off_damping) {}
+
+double SeriesDamper::valve_force(double v) const {
+  const double f = c_ * v;
+  if (!(f_blow_ > 0) || std::abs(f) <= f_blow_) return f;
+  return std::copysign(f_blow_ + c_blow_ * (std::abs(v) - f_blow_ / c_), v);
+}
+
+SeriesDamper::Step SeriesDamper::step(double e, double rate, double stroke, double dt) const {
+  if (!(k_ > 0)) return {valve_force(rate), e};
+  // k (e - stroke - dt v) = f(v): g(v) = f(v) + k dt v is increasing and
+  // piecewise linear, so solve it on the branch that holds A = k (e - stroke).
+  const double a = k_ * (e - stroke);
+  double v = a / (c_ + k_ * dt);
+  if (f_blow_ > 0 && std::abs(c_ * v) > f_blow_) {
+    const double v_blow = f_blow_ / c_;
+    const double g_blow = f_blow_ + k_ * dt * v_blow;
+    v = std::copysign(v_blow + (std::abs(a) - g_blow) / (c_blow_ + k_ * dt), a);
+  }
+  const double new_stroke = stroke + dt * v;
+  return {k_ * (e - new_stroke), new_stroke};
+}
+
+double SeriesDamper::energy(double e, double stroke) const {
+  return k_ > 0 ? 0.5 * k_ * (e - stroke) * (e - stroke) : 0.0;
+}
+
 }  // namespace derail

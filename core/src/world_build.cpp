@@ -610,6 +610,24 @@ void World::Impl::build_vehicle() {
     for (const int bi : {car.front_bogie, car.rear_bogie}) {
       const BogieLayout& bl = layout.bogies[size_t(bi)];
       const int frame = frame_of[size_t(bi)];
+      if (b.secondary) {
+        // A Jacobs bogie's air springs carry the car behind it, and the car
+        // in front hangs on that car by the articulation, a ball joint
+        // between the bodies at the springs' height (as on TGV trailers).
+        const bool shared_behind = bi == car.rear_bogie && ci + 1 < layout.cars.size() && layout.cars[ci + 1].articulated;
+        if (shared_behind) continue;  // built with the car behind
+        if (bi == car.front_bogie && car.articulated) {
+          const CarLayout& prev = layout.cars[ci - 1];
+          const Vec3 joint_at(bl.x, 0, b.secondary->air_springs.height);
+          auto joint = std::make_unique<btPoint2PointConstraint>(
+              *rigid[size_t(previous_body)], *rigid[size_t(body)],
+              to_bt(joint_at - Vec3(prev.x, 0, prev.body->cg_height)), to_bt(joint_at - cg));
+          dynamics->addConstraint(joint.get(), true);
+          joints.push_back(std::move(joint));
+        }
+        build_secondary(body, b, cg, bl, frame, bl.carried_mass * g);
+        continue;
+      }
       const Vec3 frame_cg(bl.x, 0, bl.spec->frame.cg_height);
       const Vec3 pivot(bl.x, 0, b.link.pivot_height);
       auto joint = std::make_unique<btPoint2PointConstraint>(*rigid[size_t(body)], *rigid[size_t(frame)],

@@ -11,11 +11,6 @@ namespace derail {
 namespace {
 
 
-double stop_energy(double x, double clearance, double stiffness) {
-  const double over = std::max(0.0, std::abs(x) - clearance);
-  return 0.5 * stiffness * over * over;
-}
-
 // Where the bolster's end stands on its nest, in the side frame's axes.
 struct NestDeflection {
   Mat3 side_rotation;

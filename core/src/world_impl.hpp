@@ -27,6 +27,16 @@ namespace derail {
 inline btVector3 to_bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 inline Vec3 to_eigen(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
 inline Mat3 rotation_of(const BodyState& s) { return s.orientation.toRotationMatrix(); }
+
+// Position and velocity of a point fixed in a body, at `world_offset` from
+// its centre of gravity.
+struct PointMotion {
+  Vec3 position;
+  Vec3 velocity;
+};
+inline PointMotion point_on(const BodyState& s, const Vec3& world_offset) {
+  return {s.position + world_offset, s.velocity + s.angular_velocity.cross(world_offset)};
+}
 inline Mat3 to_eigen(const btMatrix3x3& m) {
   Mat3 r;
   for (int i = 0; i < 3; ++i)
@@ -208,6 +218,26 @@ struct Pivot {
   double yaw_damping;        // [N*m*s/rad]
 };
 
+// Secondary suspension of a car body on one bogie (world_secondary.cpp):
+// air springs, traction rod, bump stop, dampers and anti-roll bar between
+// body points and frame points that coincide at rest.
+struct SecondaryMount {
+  int car_body;
+  int frame;
+  const SecondarySuspensionSpec* spec;   // the body's
+  SeriesDamper lateral_damper, yaw_damper;
+  // Where each element meets, in body and frame coordinates: the bogie
+  // centre at the air springs' height, the springs (left, right), the yaw
+  // dampers (left, right) and the lateral damper.
+  Vec3 centre_body, centre_frame;
+  std::array<Vec3, 2> spring_body, spring_frame, yaw_body, yaw_frame;
+  Vec3 lateral_body, lateral_frame;
+  double static_compression;             // [m] each air spring's at rest
+  // State of the dampers' strokes (the Maxwell elements).
+  std::array<double, 2> yaw_stroke{};
+  double lateral_stroke = 0;
+};
+
 // Coupler bar between two cars' body ends (CouplerSpec): a force along the
 // line between its two heads, free within the slack.
 struct Coupler {
@@ -240,6 +270,12 @@ struct TrackSlot {
 inline double stop_force(double x, double clearance, double stiffness) {
   const double over = std::abs(x) - clearance;
   return over > 0 ? -std::copysign(stiffness * over, x) : 0.0;
+}
+
+// Elastic energy of that stop [J].
+inline double stop_energy(double x, double clearance, double stiffness) {
+  const double over = std::max(0.0, std::abs(x) - clearance);
+  return 0.5 * stiffness * over * over;
 }
 
 // Colours for drawing, linear RGB, by category ("slab", "frame", ...).
@@ -300,6 +336,8 @@ struct World::Impl {
   std::vector<Seat> seat_defs;
   std::vector<SideBearer> bearers;
   std::vector<Pivot> pivots;
+  std::vector<SecondaryMount> mounts;  // secondary suspensions, one per body on a bogie
+  std::vector<SecondaryState> secondary_states;
   std::vector<Coupler> couplers;
   double weight = 0;
   double wheel_load = 0;
@@ -413,6 +451,12 @@ struct World::Impl {
   // bolster's spring nests of the bogie at x = bx; returns the bolster.
   int build_detailed_frame(const BogieLayout& bogie, std::vector<int>& seat_bodies);
   void apply_nests();
+  // Secondary suspension (world_secondary.cpp): the mount of car body
+  // `body` on bogie `bogie` (built as `frame`), carrying `load` [N].
+  void build_secondary(int body, const BodySpec& spec, const Vec3& body_cg, const BogieLayout& bogie,
+                       int frame, double load);
+  void apply_secondaries();
+  double secondary_energy() const;
   void apply_couplers();
   double coupler_energy() const;
   double nest_energy() const;

@@ -21,15 +21,6 @@ double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-// Position and velocity of a point fixed in a body.
-struct PointMotion {
-  Vec3 position;
-  Vec3 velocity;
-};
-PointMotion point_on(const BodyState& s, const Vec3& world_offset) {
-  return {s.position + world_offset, s.velocity + s.angular_velocity.cross(world_offset)};
-}
-
 bool finite(const Vec3& v) { return v.allFinite(); }
 
 }  // namespace
@@ -309,6 +300,10 @@ void World::Impl::apply_external_forces() {
   for (size_t i = 0; i < rigid.size(); ++i)
     if (const ExternalForce& e = external_forces[i]; !e.force.isZero())
       rigid[i]->applyForce(to_bt(e.force), to_bt(e.arm));
+  // The speed ramp: every vehicle body decelerates alike, so no suspension
+  // element carries it (the wheels' spin follows through their creep).
+  if (const double a = scenario.vehicle.deceleration; a > 0 && double(steps) * dt >= scenario.vehicle.deceleration_start)
+    for (size_t i = 0; i < rigid.size(); ++i) rigid[i]->applyCentralForce(btVector3(-a * infos[i].mass, 0, 0));
 }
 
 void World::Impl::check_state() const {
@@ -648,6 +643,7 @@ double World::mechanical_energy() const {
     if (c > 0) e += 0.5 * sb.link->side_bearer_stiffness * c * c;
   }
   e += w.nest_energy();  // detailed frame model's spring nests
+  e += w.secondary_energy();
   e += w.coupler_energy();
   e += w.impact_energy();  // the impact law's contacts, DCP segments and wall joints
   // Hertz wheel-rail and Bullet's compliant contacts store < 0.1 kJ: not counted.
@@ -689,6 +685,7 @@ void World::step() {
   w.update_hand_over();
   const auto t1 = Clock::now();
   w.apply_suspension();
+  w.apply_secondaries();  // vehicles with a secondary suspension (world_secondary.cpp)
   w.apply_nests();  // detailed frame model only (world_detailed.cpp)
   w.apply_couplers();  // trains only
   w.apply_external_forces();

@@ -185,6 +185,27 @@ Numbers AllNumbers(const Scenario& s) {
     n.emplace_back("vehicle.body.link.side_bearer_damping", l.side_bearer_damping);
     n.emplace_back("vehicle.body.link.side_bearer_gap", l.side_bearer_gap);
     n.emplace_back("vehicle.body.link.pivot_yaw_damping", l.pivot_yaw_damping);
+    if (b.secondary) {
+      const SecondarySuspensionSpec& sec = *b.secondary;
+      const AirSpringSpec& a = sec.air_springs;
+      const std::string k = "vehicle.body.secondary.";
+      for (const auto& [key, value] :
+           {std::pair{"air_springs.spacing", a.spacing}, {"air_springs.height", a.height},
+            {"air_springs.vertical_stiffness", a.vertical_stiffness}, {"air_springs.lateral_stiffness", a.lateral_stiffness},
+            {"air_springs.longitudinal_stiffness", a.longitudinal_stiffness},
+            {"air_springs.vertical_damping", a.vertical_damping}, {"air_springs.lateral_damping", a.lateral_damping},
+            {"air_springs.longitudinal_damping", a.longitudinal_damping}, {"air_springs.vertical_travel", a.vertical_travel},
+            {"air_springs.lateral_clearance", a.lateral_clearance}, {"air_springs.stop_stiffness", a.stop_stiffness},
+            {"traction_stiffness", sec.traction_stiffness}, {"anti_roll_stiffness", sec.anti_roll_stiffness}})
+        n.emplace_back(k + key, value);
+      for (const auto& [key, d] : {std::pair{"lateral_damper", &sec.lateral_damper}, {"yaw_dampers", &sec.yaw_dampers}})
+        if (*d)
+          for (const auto& [field, value] :
+               {std::pair{".damping", (*d)->damping}, {".series_stiffness", (*d)->series_stiffness},
+                {".blow_off_force", (*d)->blow_off_force}, {".blow_off_damping", (*d)->blow_off_damping},
+                {".spacing", (*d)->spacing}, {".height", (*d)->height}})
+            n.emplace_back(k + key + field, value);
+    }
   }
   const auto& bg = v.bogie;
   n.emplace_back("vehicle.bogie.wheelbase", bg.wheelbase);
@@ -238,6 +259,8 @@ Numbers AllNumbers(const Scenario& s) {
   n.emplace_back("vehicle.wheelset.axle_box_spacing", w.axle_box_spacing);
   n.emplace_back("vehicle.initial_lateral_offset", v.initial_lateral_offset);
   n.emplace_back("vehicle.initial_lateral_velocity", v.initial_lateral_velocity);
+  n.emplace_back("vehicle.deceleration", v.deceleration);
+  n.emplace_back("vehicle.deceleration_start", v.deceleration_start);
   for (const auto& [m, ms] : {std::pair{"concrete", &s.materials.concrete},
                                std::pair{"slab_concrete", &s.materials.slab_concrete},
                                std::pair{"steel", &s.materials.steel}}) {
@@ -1182,6 +1205,8 @@ vehicle:
     profile: ../assets/profiles/S1002.prw
   initial_lateral_offset: 3 mm
   initial_lateral_velocity: -0.1 m/s
+  deceleration: 0.2 m/s^2
+  deceleration_start: 0.25 s
 materials:
   concrete: {stiffness: 400 kN/mm, damping: 300 kN*s/m, friction: 0.55, youngs_modulus: 36 GPa,
              poisson_ratio: 0.18, strength: 45 MPa, confinement: 2.5, density: 2400 kg/m^3,
@@ -1255,7 +1280,16 @@ TEST(ScenarioResolved, FullScenarioSetsEveryKeyToANonDefault) {
 }
 
 TEST(ScenarioResolved, RoundTripGivesTheSameScenario) {
-  for (const std::string& text : {kFull, kMinimal, kWithBody}) {
+  const std::string with_secondary =
+      Edit(kWithBody, "  speed: 10 m/s\n",
+           "    secondary:\n"
+           "      air_springs: {vertical_stiffness: 0.5 MN/m, lateral_damping: 1 kN*s/m}\n"
+           "      anti_roll_stiffness: 1 MN*m/rad\n"
+           "      lateral_damper: {damping: 20 kN*s/m}\n"
+           "      yaw_dampers: {damping: 200 kN*s/m, spacing: 2.5 m, series_stiffness: 5 MN/m,\n"
+           "                    blow_off_force: 10 kN, blow_off_damping: 10 kN*s/m}\n"
+           "  speed: 10 m/s\n");
+  for (const std::string& text : {kFull, kMinimal, kWithBody, with_secondary}) {
     const Scenario first = Load(text);
     const std::string resolved = resolved_scenario_yaml(first);
     // Loaded from elsewhere: the profile paths are absolute now.
@@ -1344,7 +1378,7 @@ TEST(ScenarioResolved, WagonResolvedTextIsFixed) {
       "    profile: \"" + Profile("60E1_1in40.prr") + "\"\n";
   EXPECT_EQ(y.substr(0, head.size()), head);
   EXPECT_NE(y.find("    profile: \"" + Profile("S1002.prw") +
-                   "\"\n  initial_lateral_offset: 0 m\n  initial_lateral_velocity: 0 m/s\nmaterials:\n"),
+                   "\"\n  initial_lateral_offset: 0 m\n  initial_lateral_velocity: 0 m/s\n  deceleration: 0 m/s^2\n  deceleration_start: 0 s\nmaterials:\n"),
             std::string::npos)
       << y;
 }

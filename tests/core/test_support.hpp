@@ -10,7 +10,10 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "derail/scenario_load.hpp"
+#include "derail/vehicle_layout.hpp"
 #include "derail/world.hpp"
 
 namespace derail::test {
@@ -65,6 +68,25 @@ inline EnergyRise worst_energy_rise(World& w, double until) {
     previous = e;
   }
   return r;
+}
+
+// Each bogie's four wheels carry what rests on it within 2 %, and all
+// wheels the vehicle's weight within 0.5 % (a train standing at rest).
+inline void expect_wheels_carry_the_weight(const Scenario& s, const World& w) {
+  const VehicleLayout l = layout_vehicle(s);
+  double total = 0;
+  const auto& contacts = w.wheel_contacts();
+  const double g = s.simulation.gravity;
+  for (size_t b = 0; b < l.bogies.size(); ++b) {
+    const BogieLayout& bl = l.bogies[b];
+    double bogie = 0;
+    for (size_t k = 2 * b; k < 2 * b + 2; ++k)
+      for (const WheelContact& c : contacts[k].wheel) bogie += c.vertical_force;
+    const double expected = (bl.carried_mass + bl.spec->frame.mass + 2 * s.vehicle.wheelset.mass) * g;
+    EXPECT_NEAR(bogie, expected, 0.02 * expected) << bl.name;
+    total += bogie;
+  }
+  EXPECT_NEAR(total, w.vehicle_weight(), 0.005 * w.vehicle_weight());
 }
 
 }  // namespace derail::test

@@ -231,7 +231,7 @@ TEST(Sweep, CaseErrorsPointAtTheValueInTheSweepFile) {
   // A key the scenario does not have: at the parameter's key.
   EXPECT_EQ(prepare_error("base: bogie-27kmh-straight.yaml\nparameters:\n  vehicle.sped: [20 km/h]\n"),
             "s.yaml:3:3: parameters.vehicle.sped: unknown key (expected one of: name, speed, start_position, body, "
-            "bogie, wheelset, initial_lateral_offset, initial_lateral_velocity) (sweep case 0)");
+            "bogie, wheelset, initial_lateral_offset, initial_lateral_velocity, deceleration, deceleration_start) (sweep case 0)");
 }
 
 TEST(Sweep, PlanRoundTripsAndHoldsTheSiValues) {

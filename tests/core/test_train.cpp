@@ -66,22 +66,9 @@ TEST(Train, ArticulatedTrailersShareTheirBogies) {
 // train's weight: the static loads the builder placed it with hold.
 TEST(Train, ArticulatedTrainStandsOnItsWheels) {
   const Scenario s = test::load(kKtx, kAtRest);
-  const VehicleLayout l = layout_vehicle(s);
   World w(s);
   for (int i = 0; i < 600; ++i) w.step();
-  double total = 0;
-  const auto& contacts = w.wheel_contacts();
-  const double g = s.simulation.gravity;
-  for (size_t b = 0; b < l.bogies.size(); ++b) {
-    const BogieLayout& bl = l.bogies[b];
-    double bogie = 0;
-    for (size_t k = 2 * b; k < 2 * b + 2; ++k)
-      for (const WheelContact& c : contacts[k].wheel) bogie += c.vertical_force;
-    const double expected = (bl.carried_mass + bl.spec->frame.mass + 2 * s.vehicle.wheelset.mass) * g;
-    EXPECT_NEAR(bogie, expected, 0.02 * expected) << bl.name;
-    total += bogie;
-  }
-  EXPECT_NEAR(total, w.vehicle_weight(), 0.005 * w.vehicle_weight());
+  test::expect_wheels_carry_the_weight(s, w);
 }
 
 // Pulling the front car of two: the train accelerates as one, and the

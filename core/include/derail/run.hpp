@@ -15,6 +15,7 @@
 #include "derail/instruments.hpp"
 #include "derail/pose_log.hpp"
 #include "derail/record.hpp"
+#include "derail/stability.hpp"
 #include "derail/world.hpp"
 #include "derail/scenario.hpp"
 
@@ -45,6 +46,7 @@ struct RunResult {
   double vehicle_weight = 0;     // [N]
   double static_wheel_load = 0;  // [N]
   RunMaxima maxima;
+  RunningStability stability;      // summary.json running_stability
   std::vector<Event> events;       // as in events.csv
   std::vector<LoadCell> load_cells;
   std::vector<Damage> damage;      // struck objects (impact law crushing)

@@ -338,6 +338,46 @@ struct BodyBogieLinkSpec {
   double pivot_yaw_damping = 0.0;        // [N*m*s/rad] centre bowl friction stand-in
 };
 
+// Secondary suspension of a car body on each of its bogies (docs/model.md,
+// "Secondary suspension"). Present, it replaces the centre pivot and side
+// bearers: the body floats on two air springs per bogie, held by a traction
+// rod, with lateral and yaw dampers and an anti-roll bar. Every element acts
+// between a body point and the frame point that coincides with it at rest,
+// in the frame's axes. Defaults are assumptions of the order of a
+// high-speed trailer's (docs/model.md gives the sources).
+struct AirSpringSpec {
+  double spacing = 2.0;                  // [m] lateral, between the bogie's two springs
+  double height = 0.9;                   // [m] above the rail top: where body and bogie meet
+  double vertical_stiffness = 0.4e6;     // [N/m] each
+  double lateral_stiffness = 0.15e6;     // [N/m] each (bellows shear)
+  double longitudinal_stiffness = 0.15e6;// [N/m] each
+  double vertical_damping = 20e3;        // [N*s/m] each (orifice, equivalent viscous)
+  double lateral_damping = 0;            // [N*s/m] each
+  double longitudinal_damping = 0;       // [N*s/m] each
+  double vertical_travel = 0.06;         // [m] compression beyond the static one before the emergency spring
+  double lateral_clearance = 0.04;       // [m] body-bogie lateral free play before the bump stop
+  double stop_stiffness = 5e6;           // [N/m] bump stops and emergency spring
+};
+
+// A hydraulic damper with its end bushes: the damper in series with a
+// spring; above the blow-off force the valve opens and the damping drops.
+struct DamperSpec {
+  double damping = 0;                    // [N*s/m] below blow-off
+  double series_stiffness = 0;           // [N/m] end bushes; 0: rigid
+  double blow_off_force = 0;             // [N]; 0: none
+  double blow_off_damping = 0;           // [N*s/m] above blow-off
+  double spacing = 0;                    // [m] yaw dampers: lateral, between the two
+  double height = 0.9;                   // [m] above the rail top
+};
+
+struct SecondarySuspensionSpec {
+  AirSpringSpec air_springs;
+  double traction_stiffness = 5e6;       // [N/m] traction rod, longitudinal, at the bogie centre
+  double anti_roll_stiffness = 0;        // [N*m/rad] body-bogie roll; 0: no bar
+  std::optional<DamperSpec> lateral_damper;  // one per bogie, at its centre
+  std::optional<DamperSpec> yaw_dampers;     // two per bogie, longitudinal, at +-spacing/2
+};
+
 struct BodySpec {
   double mass = 0;                 // [kg]
   Inertia inertia;
@@ -346,7 +386,8 @@ struct BodySpec {
   double length = 12.0;            // [m] envelope
   double width = 2.8;              // [m]
   double height = 0.6;             // [m]
-  BodyBogieLinkSpec link;
+  BodyBogieLinkSpec link;          // without a secondary suspension
+  std::optional<SecondarySuspensionSpec> secondary;
 };
 
 struct VehicleSpec {
@@ -360,6 +401,11 @@ struct VehicleSpec {
   // to the track centre line (tests and what-if studies).
   double initial_lateral_offset = 0;    // [m]
   double initial_lateral_velocity = 0;  // [m/s]
+  // A uniform deceleration of every vehicle body, -m a along the track, as
+  // a climb would give: the speed ramp of a stability ramp-down
+  // (docs/stability.md). 0: none.
+  double deceleration = 0;              // [m/s^2]
+  double deceleration_start = 0;        // [s] it acts from then on (a ramp-down first holds its speed)
 };
 
 // The coupling between two cars that are not articulated: a coupler bar

@@ -53,6 +53,17 @@ struct SeatState {
   double force = 0;          // [N] vertical spring + damper force
 };
 
+// Secondary suspension of a car body on one bogie as it acted in the last
+// step (vehicles with `body.secondary`).
+struct SecondaryState {
+  std::string name;                            // the bogie's: "car_2.bogie_1"
+  std::array<double, 2> air_spring_compression{};  // [m] left, right, from the free state
+  std::array<double, 2> air_spring_force{};    // [N] vertical, spring + damper + stop
+  std::array<double, 2> yaw_damper_force{};    // [N] left, right, in tension; 0 without
+  double lateral_damper_force = 0;             // [N] in tension (body moving left of the bogie)
+  double lateral_stop_force = 0;               // [N] bump stop, on the body
+};
+
 // A coupling between two cars of a train as it acted in the last step.
 struct CouplerState {
   std::string name;          // "car_1-car_2"
@@ -149,6 +160,8 @@ class World {
   // frame [m]; zero: at the centre). A zero force removes it.
   void set_external_force(BodyId id, const Vec3& force, const Vec3& arm = Vec3::Zero());
   const std::vector<SeatState>& seats() const;
+  // Secondary suspensions, bogie by bogie (empty without).
+  const std::vector<SecondaryState>& secondaries() const;
   // Couplers of a train, front to back (empty for a vehicle alone).
   const std::vector<CouplerState>& couplers() const;
 

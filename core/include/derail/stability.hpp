@@ -1,0 +1,107 @@
+// core/stability: the running stability of a run (docs/stability.md).
+// Sampled every step, evaluated at the end:
+//   - EN 14363's stability quantities: the rms of each wheelset's sum of
+//     guiding forces, Sigma Y, over sliding windows of track, and the bogie
+//     frames' lateral acceleration, each against the standard's limit;
+//   - hunting: each wheelset's lateral excursion against the speed; on a
+//     ramp-down (vehicle.deceleration > 0) the speed at which the limit
+//     cycle dies out, the nonlinear critical speed.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "derail/scenario.hpp"
+#include "derail/scenario_load.hpp"
+#include "derail/world.hpp"
+
+namespace derail {
+
+// A hunting amplitude above this [m] counts as a limit cycle: the
+// must-hold of a decaying run is |y| < 0.5 mm.
+inline constexpr double kHuntingThreshold = 0.5e-3;
+// Sigma Y's rms windows [m]: 2 m (issue 16's) and EN 14363's 100 m.
+inline constexpr double kShortWindow = 2.0;
+inline constexpr double kLongWindow = 100.0;
+// A ramp-down holds its start speed this long [s] (vehicle.deceleration_start)
+// before it decelerates, so that a limit cycle can settle; its last two
+// seconds judge whether one did.
+inline constexpr double kRampHold = 3.0;
+
+// A largest value of a sliding rms, where and for what.
+struct WindowPeak {
+  double value = 0;        // SI
+  double time = 0;         // [s] at the window's end
+  double speed = 0;        // [m/s] there
+  std::string subject;     // the wheelset or frame
+  bool valid = false;      // false: the run is shorter than the window
+};
+
+// Maximum wheelset |y| over one speed bin of a run.
+struct AmplitudeBin {
+  double speed = 0;        // [m/s] bin centre
+  double amplitude = 0;    // [m] largest |y| of any wheelset
+  double leading = 0;      // [m] largest |y| of the leading wheelset
+};
+
+struct RunningStability {
+  double axle_load = 0;                 // [N] static, 2 Q0 (the heaviest wheelset's)
+  WindowPeak sum_y_rms_short, sum_y_rms_long;  // [N]
+  double sum_y_rms_limit = 0;           // [N] (10 kN + 2 Q0 / 3) / 2, Q0 the static wheel load
+  WindowPeak frame_acceleration_rms;    // [m/s^2] 10 Hz low-pass, 100 m windows
+  WindowPeak frame_acceleration_peak;   // [m/s^2] 10 Hz low-pass, largest |value|
+  double frame_acceleration_rms_limit = 0;   // [m/s^2] (12 - m+/5) / 2, m+ the bogie's mass in t
+  double frame_acceleration_peak_limit = 0;  // [m/s^2] 12 - m+/5
+  double bogie_mass = 0;                // [kg] m+: frame and wheelsets, the heaviest bogie
+  // The ramp-down: "none" (constant speed), "found" (the limit cycle died
+  // out at critical_speed), "stable" (no hunting in the last second of the
+  // hold: the critical speed lies above the start speed), "unsettled" (the
+  // hunting was still dying out at the end of the hold: no limit cycle
+  // yet, start higher or hold longer) or "hunting" (still hunting at the
+  // end: the critical speed lies below the final speed).
+  double deceleration = 0;              // [m/s^2]
+  double hold = 0;                      // [s] at the start speed first
+  std::string ramp = "none";
+  double critical_speed = 0;            // [m/s] when "found"
+  double critical_time = 0;             // [s] of the last excursion above the threshold
+  std::string critical_wheelset;        // the wheelset that hunted last
+  double start_speed = 0, end_speed = 0;  // [m/s]
+  std::vector<AmplitudeBin> amplitude;  // 1 km/h bins, slowest first
+};
+
+// A ramp-down (docs/stability.md): every wheelset started `offset` off
+// centre at `from`, the vehicle decelerated uniformly to `to`.
+struct RampDown {
+  double from = 0;           // [m/s]
+  double to = 0;             // [m/s]
+  double deceleration = 1;   // [m/s^2]
+  double offset = 5e-3;      // [m]
+  double hold = kRampHold;   // [s] at `from` before the deceleration
+};
+// The --set overrides that make `base` that ramp-down: its speed, offset,
+// deceleration, hold and duration, a track long enough for the run, and a
+// timeseries rate of 50 Hz. Load the scenario again with them so that the
+// result is validated as any scenario is. Throws std::invalid_argument
+// when to >= from, to <= 0, deceleration <= 0 or hold < 2 s.
+std::vector<Override> ramp_down_overrides(const Scenario& base, const RampDown& ramp);
+
+class StabilityRecorder {
+ public:
+  StabilityRecorder(const Scenario& scenario, const World& world);
+  // Once per step (and once at t = 0).
+  void observe(const World& world);
+  RunningStability result() const;
+
+ private:
+  const Scenario& scenario_;
+  std::vector<BodyId> wheelsets_, frames_;
+  std::vector<std::string> wheelset_names_, frame_names_;
+  double axle_load_ = 0, bogie_mass_ = 0;
+  // Per step: time, the leading wheelset's distance run and speed; per
+  // wheelset Sigma Y and y; per frame lateral acceleration.
+  std::vector<double> time_, distance_, speed_;
+  std::vector<std::vector<double>> sum_y_, y_, frame_ay_;
+  double x0_ = 0;
+};
+
+}  // namespace derail

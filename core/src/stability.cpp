@@ -1,0 +1,163 @@
+#include "derail/stability.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <stdexcept>
+
+#include "derail/filter.hpp"
+#include "derail/vehicle_layout.hpp"
+
+namespace derail {
+namespace {
+
+// The largest rms of `v` over windows of `window` metres of `distance`
+// (sample-weighted: the speed hardly changes within a window), over the
+// samples from `first` on, whose window is full.
+WindowPeak sliding_rms_peak(const std::vector<double>& v, const std::vector<double>& distance,
+                            const std::vector<double>& time, const std::vector<double>& speed, double window,
+                            const std::string& subject) {
+  WindowPeak p;
+  p.subject = subject;
+  double sum2 = 0;
+  size_t j = 0;
+  for (size_t i = 0; i < v.size(); ++i) {
+    sum2 += v[i] * v[i];
+    while (distance[i] - distance[j] > window) sum2 -= v[j] * v[j], ++j;
+    if (distance[i] - distance.front() < window) continue;
+    const double rms = std::sqrt(std::max(0.0, sum2) / double(i - j + 1));
+    if (!p.valid || rms > p.value) p = {rms, time[i], speed[i], subject, true};
+  }
+  return p;
+}
+
+void keep_larger(WindowPeak& best, const WindowPeak& p) {
+  if (p.valid && (!best.valid || p.value > best.value)) best = p;
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<Override> ramp_down_overrides(const Scenario& base, const RampDown& ramp) {
+  if (!(ramp.deceleration > 0)) throw std::invalid_argument("the deceleration must be > 0");
+  if (!(ramp.to < ramp.from)) throw std::invalid_argument("the ramp must end below its start speed");
+  if (!(ramp.to > 0)) throw std::invalid_argument("the ramp must end above 0 m/s");
+  if (!(ramp.hold >= 2)) throw std::invalid_argument("the hold must be at least 2 s");
+  const double ramp_time = (ramp.from - ramp.to) / ramp.deceleration;
+  const double duration = ramp.hold + ramp_time;
+  // The wheels' spin makes the train decelerate a little less than the
+  // force on its masses asks (their rotational inertia): the track allows
+  // for 20 % less.
+  const double travel = ramp.from * duration - 0.4 * ramp.deceleration * ramp_time * ramp_time;
+  const VehicleLayout layout = layout_vehicle(base);
+  const double length = layout.front + travel + 50;
+  return {{"vehicle.speed", number(ramp.from) + " m/s"},
+          {"vehicle.deceleration", number(ramp.deceleration) + " m/s^2"},
+          {"vehicle.deceleration_start", number(ramp.hold) + " s"},
+          {"vehicle.initial_lateral_offset", number(ramp.offset) + " m"},
+          {"simulation.duration", number(duration) + " s"},
+          {"track.length", number(std::max(length, base.track.length)) + " m"},
+          {"output.timeseries_rate", "50 Hz"}};
+}
+
+StabilityRecorder::StabilityRecorder(const Scenario& scenario, const World& world) : scenario_(scenario) {
+  wheelsets_ = world.bodies_with_role(BodyRole::Wheelset);
+  frames_ = world.bodies_with_role(BodyRole::BogieFrame);
+  for (const BodyId id : wheelsets_) wheelset_names_.push_back(world.bodies()[size_t(id.index)].name);
+  for (const BodyId id : frames_) frame_names_.push_back(world.bodies()[size_t(id.index)].name);
+  axle_load_ = 2 * world.static_wheel_load();
+  const double wheelset_mass = scenario.vehicle.wheelset.mass;
+  for (const BodyId id : frames_) bogie_mass_ = std::max(bogie_mass_, world.bodies()[size_t(id.index)].mass + 2 * wheelset_mass);
+  sum_y_.resize(wheelsets_.size());
+  y_.resize(wheelsets_.size());
+  frame_ay_.resize(frames_.size());
+  if (!wheelsets_.empty()) x0_ = world.state(wheelsets_.front()).position.x();
+}
+
+void StabilityRecorder::observe(const World& world) {
+  time_.push_back(world.time());
+  distance_.push_back(wheelsets_.empty() ? 0.0 : world.state(wheelsets_.front()).position.x() - x0_);
+  speed_.push_back(wheelsets_.empty() ? 0.0 : world.state(wheelsets_.front()).velocity.x());
+  for (size_t k = 0; k < wheelsets_.size(); ++k) {
+    sum_y_[k].push_back(world.wheel_contacts()[k].force.y());
+    y_[k].push_back(world.state(wheelsets_[k]).position.y());
+  }
+  for (size_t k = 0; k < frames_.size(); ++k) frame_ay_[k].push_back(world.state(frames_[k]).acceleration.y());
+}
+
+RunningStability StabilityRecorder::result() const {
+  RunningStability r;
+  r.axle_load = axle_load_;
+  r.sum_y_rms_limit = (10e3 + axle_load_ / 3) / 2;  // 2 Q0 / 3 = P0 / 3
+  r.bogie_mass = bogie_mass_;
+  r.frame_acceleration_peak_limit = 12 - bogie_mass_ / 1000 / 5;
+  r.frame_acceleration_rms_limit = r.frame_acceleration_peak_limit / 2;
+  r.deceleration = scenario_.vehicle.deceleration;
+  if (time_.empty()) return r;
+  r.start_speed = speed_.front();
+  r.end_speed = speed_.back();
+
+  for (size_t k = 0; k < wheelsets_.size(); ++k) {
+    keep_larger(r.sum_y_rms_short, sliding_rms_peak(sum_y_[k], distance_, time_, speed_, kShortWindow, wheelset_names_[k]));
+    keep_larger(r.sum_y_rms_long, sliding_rms_peak(sum_y_[k], distance_, time_, speed_, kLongWindow, wheelset_names_[k]));
+  }
+  // EN 14363 filters the frame's acceleration; a 10 Hz 4-pole Butterworth,
+  // zero-phase, keeps the hunting (2-8 Hz) and drops the wheel-rail
+  // contact's vibration.
+  const double rate = 1 / scenario_.simulation.time_step;
+  if (time_.size() > 16) {
+    const LowPassFilter lp = butterworth_lowpass(4, 10.0, rate);
+    for (size_t k = 0; k < frames_.size(); ++k) {
+      const std::vector<double> a = filtfilt(lp, frame_ay_[k]);
+      keep_larger(r.frame_acceleration_rms, sliding_rms_peak(a, distance_, time_, speed_, kLongWindow, frame_names_[k]));
+      for (size_t i = 0; i < a.size(); ++i)
+        keep_larger(r.frame_acceleration_peak, {std::abs(a[i]), time_[i], speed_[i], frame_names_[k], true});
+    }
+  }
+
+  if (!(r.deceleration > 0)) return r;
+  r.hold = scenario_.vehicle.deceleration_start;
+  // The ramp-down: the last excursion of any wheelset beyond the threshold,
+  // and the hunting's amplitude over the hold's last two seconds.
+  long last = -1;
+  size_t who = 0;
+  double second_last = 0, last_second = 0;  // largest |y| in [hold - 2, hold - 1) and [hold - 1, hold)
+  for (size_t i = 0; i < time_.size(); ++i)
+    for (size_t k = 0; k < y_.size(); ++k) {
+      const double y = std::abs(y_[k][i]);
+      if (y >= kHuntingThreshold) last = long(i), who = k;
+      if (time_[i] >= r.hold - 2 && time_[i] < r.hold - 1) second_last = std::max(second_last, y);
+      if (time_[i] >= r.hold - 1 && time_[i] < r.hold) last_second = std::max(last_second, y);
+    }
+  std::map<long, AmplitudeBin> bins;
+  for (size_t i = 0; i < time_.size(); ++i) {
+    if (time_[i] < r.hold) continue;
+    const long key = std::lround(std::floor(speed_[i] * 3.6));
+    AmplitudeBin& b = bins[key];
+    b.speed = (double(key) + 0.5) / 3.6;
+    for (size_t k = 0; k < y_.size(); ++k) b.amplitude = std::max(b.amplitude, std::abs(y_[k][i]));
+    if (!y_.empty()) b.leading = std::max(b.leading, std::abs(y_[0][i]));
+  }
+  for (const auto& [key, b] : bins) r.amplitude.push_back(b);
+  if (last_second < kHuntingThreshold) {
+    r.ramp = "stable";
+  } else if (r.hold >= 2 && last_second < 0.8 * second_last) {
+    r.ramp = "unsettled";  // still dying out by more than 20 % a second
+  } else if (time_[size_t(last)] > time_.back() - 1.0) {
+    r.ramp = "hunting";
+  } else {
+    r.ramp = "found";
+    r.critical_speed = speed_[size_t(last)];
+    r.critical_time = time_[size_t(last)];
+    r.critical_wheelset = wheelset_names_[who];
+  }
+  return r;
+}
+
+}  // namespace derail

@@ -1,0 +1,27 @@
+# expect: <file>:15:29: vehicle.body.secondary.air_springs.height: 0.3 m is out of range (expected height >= the top of the bogie frame, vehicle.bogie.frame.cg_height + height / 2 = 0.8 m)
+# An air spring below the top of the bogie frame.
+name: corpus-base
+simulation:
+  duration: 1 s
+track:
+  rail:
+    profile: ../../../assets/profiles/60E1_1in40.prr
+vehicle:
+  speed: 10 m/s
+  body:
+    mass: 5 t
+    inertia: {ixx: 4166 kg*m^2, iyy: 58835 kg*m^2, izz: 62610 kg*m^2}
+    secondary:
+      air_springs: {height: 0.3 m}
+  bogie:
+    wheelbase: 1.8 m
+    frame:
+      mass: 1900 kg
+      inertia: {ixx: 1500 kg*m^2, iyy: 1100 kg*m^2, izz: 2500 kg*m^2}
+    primary:
+      coils:
+        - {stiffness: 1 MN/m}
+  wheelset:
+    mass: 1200 kg
+    inertia: {ixx: 700 kg*m^2, iyy: 120 kg*m^2, izz: 700 kg*m^2}
+    profile: ../../../assets/profiles/S1002.prw
