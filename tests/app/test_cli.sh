@@ -89,5 +89,23 @@ check "run without --out exits 2" test $? -eq 2
 "$derail" help > /dev/null
 check "help exits 0" test $? -eq 0
 
+# stability: a short ramp-down of one high-speed trailer, stable at 300 km/h
+# (its critical speed is far above): the run, the amplitude table and plot.
+hst="$src/scenarios/ktx-like-300kmh-straight.yaml"
+"$derail" stability "$hst" --out "$tmp/stab" --from "300 km/h" --to "290 km/h" --deceleration "5 m/s^2" \
+  --set train=null --set expect=null > "$tmp/stdout" 2> "$tmp/err"
+check "stability exits 0" test $? -eq 0
+check "stability says the critical speed lies above the start" grep -q "critical speed lies above 300.0 km/h" "$tmp/stdout"
+check "stability summary has the ramp-down" grep -q '"result": "stable"' "$tmp/stab/summary.json"
+check "stability writes stability.csv" grep -q "^speed_kmh,amplitude_mm,leading_mm$" "$tmp/stab/stability.csv"
+check "stability plots stability.png" test -s "$tmp/stab/stability.png"
+"$derail" stability "$hst" --out "$tmp/stab-bad" --from "300 km/h" --to "310 km/h" 2> "$tmp/err"
+check "stability refuses a ramp up (exit 2)" test $? -eq 2
+check "stability ramp-up message" grep -q "^derail: --to must be below --from" "$tmp/err"
+check "stability ramp-up writes nothing" test ! -e "$tmp/stab-bad"
+"$derail" stability "$hst" --out "$tmp/stab-bad" --from "300 kg" --to "290 km/h" 2> "$tmp/err"
+check "stability refuses a speed in kg (exit 2)" test $? -eq 2
+check "stability names the option" grep -q "^derail: --from '300 kg': " "$tmp/err"
+
 echo "$passes passed, $failures failed"
 test "$failures" -eq 0

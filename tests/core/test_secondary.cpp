@@ -183,6 +183,51 @@ TEST(Secondary, TrainsetAt300KmhDecaysFrom3mm) {
   EXPECT_LT(worst_rise, 0.01);
 }
 
+// The running stability of scenario `s`, run to its end.
+RunningStability run_stability(const Scenario& s) {
+  World w(s);
+  StabilityRecorder rec(s, w);
+  const long steps = std::lround(s.simulation.duration / s.simulation.time_step);
+  for (long i = 0; i < steps; ++i) {
+    w.step();
+    rec.observe(w);
+  }
+  return rec.result();
+}
+
+// Must-hold 1: at 330 km/h (1.1 x the line speed) the rms of every
+// wheelset's Sigma Y over 2 m windows stays within EN 14363's limit,
+// (10 kN + 2 Q0 / 3) / 2, through the release of the 3 mm offsets.
+TEST(Stability, SumYWithinItsLimitAt330Kmh) {
+  const Scenario s = test::load(kHst, {parse_override("vehicle.speed=330 km/h"), parse_override("expect=null")});
+  const RunningStability r = run_stability(s);
+  EXPECT_NEAR(r.sum_y_rms_limit, (10e3 + 2 * World(s).static_wheel_load() / 3) / 2, 1e-6);
+  ASSERT_TRUE(r.sum_y_rms_short.valid);
+  EXPECT_GT(r.sum_y_rms_short.value, 0.0);
+  EXPECT_LT(r.sum_y_rms_short.value, r.sum_y_rms_limit) << r.sum_y_rms_short.subject;
+  ASSERT_TRUE(r.sum_y_rms_long.valid);  // 3 s at 92 m/s: 275 m
+  EXPECT_LT(r.sum_y_rms_long.value, r.sum_y_rms_short.value);
+  EXPECT_LT(r.frame_acceleration_rms.value, r.frame_acceleration_rms_limit);
+}
+
+// Must-hold 4: the trainset derailed at 300 km/h onto each DCP type runs
+// through with every state finite and no mechanical energy gained above
+// 1 % in any 1 ms sample.
+TEST(Secondary, DerailmentsAt300KmhStayBounded) {
+  for (const char* file : {"ktx-like-300kmh-dcp1.yaml", "ktx-like-300kmh-dcp2.yaml", "ktx-like-300kmh-dcp3.yaml"}) {
+    const Scenario s = test::load(file);
+    World w(s);
+    const test::EnergyRise rise = test::worst_energy_rise(w, s.simulation.duration);
+    EXPECT_LT(rise.worst, 0.01) << file << " at t = " << rise.time << " s";
+    EXPECT_FALSE(w.events().empty()) << file;  // it derailed
+    EXPECT_EQ(w.events().front().type, "derailment") << file;
+    for (const BodyInfo& b : w.bodies()) {
+      const BodyState st = w.state({int(&b - w.bodies().data())});
+      EXPECT_TRUE(std::isfinite(st.position.norm()) && std::isfinite(st.velocity.norm())) << file << " " << b.name;
+    }
+  }
+}
+
 // The ramp-down of one trailer (the trainset's default car alone): its
 // critical speed.
 RunningStability ramp_down(double yaw_damping) {
@@ -196,15 +241,7 @@ RunningStability ramp_down(double yaw_damping) {
   ramp.deceleration = 4;
   std::vector<Override> o = car;
   for (const Override& x : ramp_down_overrides(base, ramp)) o.push_back(x);
-  const Scenario s = test::load(kHst, o);
-  World w(s);
-  StabilityRecorder rec(s, w);
-  const long steps = std::lround(s.simulation.duration / s.simulation.time_step);
-  for (long i = 0; i < steps; ++i) {
-    w.step();
-    rec.observe(w);
-  }
-  return rec.result();
+  return run_stability(test::load(kHst, o));
 }
 
 // Must-hold 2: the critical speed rises with the yaw damping, over three
