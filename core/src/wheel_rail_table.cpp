@@ -64,26 +64,29 @@ constexpr int kTablePatches = 1;
 }  // namespace
 
 struct WheelRailContact::Table {
+  // Plain data without initialisers: the storage is allocated untouched
+  // (the kernel maps its pages only when a block is filled) and
+  // fill_table writes every node of its block before anyone reads it.
   struct Plane {  // per (u, t)
-    double height = 0;         // of the lowest line's top, refined between samples
-    double slope = 0;          // d height / d u
-    double slope_t = 0;        // d height / d t
-    double sample_top = 0;     // height minus that of the highest sample (>= 0)
-    double flange_height = 0;  // of the flange region's highest sample
-    double s_top = 0;          // wheel coordinate of the top
-    bool valid = false, flange_over = false;
+    double height;         // of the lowest line's top, refined between samples
+    double slope;          // d height / d u
+    double slope_t;        // d height / d t
+    double sample_top;     // height minus that of the highest sample (>= 0)
+    double flange_height;  // of the flange region's highest sample
+    double s_top;          // wheel coordinate of the top
+    bool valid, flange_over;
   };
   struct Patch {
     double s, angle, overlap, vertical;
   };
   struct Level {  // per (u, t, p)
-    int count = -1;  // patches; -1: more than the table keeps
+    int count;  // patches; -1: more than the table keeps
     Patch patch[kTablePatches];
   };
   int ny = 0, nt = 0;
   // Mutable: filled lazily (below), each block once under its call_once.
-  mutable std::vector<Plane> plane;   // [it * ny + iy]
-  mutable std::vector<Level> levels;  // [(it * ny + iy) * kOverlaps + ip]
+  std::unique_ptr<Plane[]> plane;   // [it * ny + iy]
+  std::unique_ptr<Level[]> levels;  // [(it * ny + iy) * kOverlaps + ip]
   // Filled lazily, kBlock nodes of a roll row at a time, the first time a
   // state needs them: a run pays only for the part of the envelope it
   // visits. Each block is filled once (call_once: worlds on several
@@ -164,8 +167,9 @@ std::shared_ptr<const WheelRailContact::Table> WheelRailContact::build_table() c
   auto t = std::make_shared<Table>();
   t->ny = int(std::lround((kShiftMax - kShiftMin) / kShiftStep)) + 1;
   t->nt = int(std::lround(2 * kRollMax / kRollStep)) + 1;
-  t->plane.resize(std::size_t(t->ny * t->nt));
-  t->levels.resize(t->plane.size() * kOverlaps);
+  const std::size_t nodes = std::size_t(t->ny * t->nt);
+  t->plane = std::make_unique_for_overwrite<Table::Plane[]>(nodes);
+  t->levels = std::make_unique_for_overwrite<Table::Level[]>(nodes * kOverlaps);
   t->blocks_per_row = (t->ny + Table::kBlock - 1) / Table::kBlock;
   t->filled = std::make_unique<std::once_flag[]>(std::size_t(t->blocks_per_row * t->nt));
   t->maker = std::make_unique<WheelRailContact>(*this);
@@ -194,6 +198,9 @@ void WheelRailContact::fill_table(const Table& t, int it, int first) const {
     Mat3 r;
     pose(0, 0, p, r);
     Table::Plane& pl = t.plane[std::size_t(it * t.ny + iy)];
+    Table::Level* lv = &t.levels[std::size_t((it * t.ny + iy) * kOverlaps)];
+    pl = Table::Plane{};  // not valid until its fields are in
+    for (int l = 0; l < kOverlaps; ++l) lv[l].count = -1;
     const ScanTop top = scan_levels(p, r, overlaps, kOverlaps, wc);
     const double refined = top.refined_gap;
     if (!std::isfinite(refined)) continue;
@@ -218,7 +225,6 @@ void WheelRailContact::fill_table(const Table& t, int it, int first) const {
     pl.flange_over = std::isfinite(top.flange_gap);
     pl.flange_height = pl.flange_over ? -top.flange_gap : 0.0;
     pl.s_top = wc[0].patches > 0 ? wc[0].patch[0].wheel_s : 0.0;
-    Table::Level* lv = &t.levels[std::size_t((it * t.ny + iy) * kOverlaps)];
     for (int l = 1; l < kOverlaps; ++l) {
       if (wc[l].patches > kTablePatches) continue;
       lv[l].count = wc[l].patches;

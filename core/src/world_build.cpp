@@ -669,7 +669,14 @@ void World::Impl::build_vehicle() {
 }
 
 World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
-  collision_config = std::make_unique<btDefaultCollisionConfiguration>();
+  // Bullet's pools are for 4096 manifolds and algorithms, set up (and so
+  // touched, some 4 MB) in every world: a few ms of each run's build. A
+  // pool that runs out falls back to the heap, so smaller ones change
+  // nothing but where the objects live.
+  btDefaultCollisionConstructionInfo pools;
+  pools.m_defaultMaxPersistentManifoldPoolSize = 256;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = 256;
+  collision_config = std::make_unique<btDefaultCollisionConfiguration>(pools);
   dispatcher = std::make_unique<SeamlessDispatcher>(collision_config.get());
   cull.install(*dispatcher);
   dispatcher->after_narrow_phase = [this] { absorb_handover_overlaps(); };
