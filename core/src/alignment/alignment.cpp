@@ -1,0 +1,185 @@
+#include "alignment.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace derail::alignment {
+namespace {
+
+// The centre line is integrated from node to node by 5-point Gauss-Legendre
+// on the heading (a quadratic in s on a transition): over 2 m of a curve of
+// 100 m radius its error is below 1e-15 m.
+constexpr double kNodeSpacing = 2.0;  // [m]
+constexpr double kGaussX[5] = {-0.906179845938664, -0.5384693101056831, 0.0, 0.5384693101056831, 0.906179845938664};
+constexpr double kGaussW[5] = {0.23692688505618908, 0.47862867049936647, 0.5688888888888889, 0.47862867049936647,
+                               0.23692688505618908};
+
+std::string segment_name(int i) { return "segment " + std::to_string(i + 1); }
+
+}  // namespace
+
+Alignment::Alignment(const std::vector<SegmentSpec>& segments) {
+  using Kind = SegmentSpec::Kind;
+  const int n = int(segments.size());
+  // The curvature and (signed) cant each segment holds, transitions aside.
+  auto held = [&](int i, double& k, double& cant) {
+    k = 0, cant = 0;
+    if (i < 0 || i >= n || segments[size_t(i)].kind != Kind::curve) return;
+    const SegmentSpec& c = segments[size_t(i)];
+    const double side = c.left ? 1.0 : -1.0;
+    k = side / c.radius;
+    cant = side * c.cant;  // a left curve raises the right rail: roll > 0
+  };
+  double s = 0;
+  for (int i = 0; i < n; ++i) {
+    const SegmentSpec& g = segments[size_t(i)];
+    if (!(g.length > 0)) throw AlignmentError(i, segment_name(i) + ": length must be > 0");
+    Piece p{s, g.length, 0, 0, 0, 0, 0};
+    if (g.kind == Kind::curve) {
+      if (!(g.radius > 0)) throw AlignmentError(i, segment_name(i) + ": radius must be > 0");
+      if (!(g.cant >= 0 && g.cant <= kMaxCant))
+        throw AlignmentError(i, segment_name(i) + ": cant must lie within 0 .. 200 mm");
+      held(i, p.k0, p.cant0);
+      p.k1 = p.k0, p.cant1 = p.cant0;
+    } else if (g.kind == Kind::transition) {
+      const bool before_transition = i > 0 && segments[size_t(i - 1)].kind == Kind::transition;
+      const bool after_transition = i + 1 < n && segments[size_t(i + 1)].kind == Kind::transition;
+      if (before_transition || after_transition)
+        throw AlignmentError(i, segment_name(i) + ": a transition must lie between two other segments (or an end)");
+      held(i - 1, p.k0, p.cant0);
+      held(i + 1, p.k1, p.cant1);
+    }
+    // Without a transition the curvature may jump (as on low-speed
+    // track), the cant may not: a rail cannot step up.
+    if (!pieces_.empty() && g.kind != Kind::transition && pieces_.back().cant1 != p.cant0)
+      throw AlignmentError(i, segment_name(i) + ": its cant differs from the segment before it (expected a transition between them)");
+    if (!pieces_.empty()) {
+      const Piece& b = pieces_.back();
+      p.heading0 = b.heading0 + b.k0 * b.length + (b.k1 - b.k0) * b.length / 2;
+    }
+    pieces_.push_back(p);
+    s += g.length;
+  }
+  length_ = s;
+
+  // Nodes every kNodeSpacing (and at every segment's start and end).
+  nodes_.push_back({0, 0, 0, 0});
+  for (const Piece& p : pieces_) {
+    const int steps = std::max(1, int(std::ceil(p.length / kNodeSpacing)));
+    for (int k = 1; k <= steps; ++k) {
+      const Node& a = nodes_.back();
+      const double b = p.s0 + p.length * k / steps;
+      const double h = (b - a.s) / 2, mid = (b + a.s) / 2;
+      double dx = 0, dy = 0;
+      for (int q = 0; q < 5; ++q) {
+        const double th = heading_at(p, mid + h * kGaussX[q]);
+        dx += kGaussW[q] * std::cos(th);
+        dy += kGaussW[q] * std::sin(th);
+      }
+      nodes_.push_back({b, a.x + h * dx, a.y + h * dy, heading_at(p, b)});
+    }
+  }
+}
+
+Alignment Alignment::straight(double length) {
+  SegmentSpec s;
+  s.length = length;
+  return Alignment({s});
+}
+
+int Alignment::piece_at(double s) const {
+  // The last piece starting at or before s.
+  const auto it = std::upper_bound(pieces_.begin(), pieces_.end(), s,
+                                   [](double v, const Piece& p) { return v < p.s0; });
+  return std::max(0, int(it - pieces_.begin()) - 1);
+}
+
+double Alignment::heading_at(const Piece& p, double s) {
+  const double u = std::clamp(s - p.s0, 0.0, p.length);
+  return p.heading0 + p.k0 * u + (p.k1 - p.k0) * u * u / (2 * p.length);
+}
+
+Frame Alignment::at(double s) const {
+  Frame f;
+  if (pieces_.empty()) {
+    f.origin = Eigen::Vector3d(s, 0, 0);
+    f.axes.setIdentity();
+    return f;
+  }
+  const double sc = std::clamp(s, 0.0, length_);
+  const Piece& p = pieces_[size_t(piece_at(sc))];
+  // Integrate from the node at or before sc.
+  auto it = std::upper_bound(nodes_.begin(), nodes_.end(), sc, [](double v, const Node& n) { return v < n.s; });
+  const Node& a = *(it == nodes_.begin() ? it : it - 1);
+  const double h = (sc - a.s) / 2, mid = (sc + a.s) / 2;
+  double dx = 0, dy = 0;
+  for (int q = 0; q < 5; ++q) {
+    const double th = heading_at(p, mid + h * kGaussX[q]);
+    dx += kGaussW[q] * std::cos(th);
+    dy += kGaussW[q] * std::sin(th);
+  }
+  const double u = (sc - p.s0) / p.length;
+  f.heading = heading_at(p, sc);
+  f.curvature = p.k0 + (p.k1 - p.k0) * u;
+  const double cant = p.cant0 + (p.cant1 - p.cant0) * u;
+  f.cant = std::abs(cant);
+  f.roll = std::asin(cant / kCantBase);
+  const Eigen::Vector3d t(std::cos(f.heading), std::sin(f.heading), 0);
+  const Eigen::Vector3d n(-t.y(), t.x(), 0);  // left, in plan
+  const Eigen::Vector3d up(0, 0, 1);
+  const double cr = std::cos(f.roll), sr = std::sin(f.roll);
+  f.axes.col(0) = t;
+  // Turned about the tangent by -roll: the right rail (at -y) rises.
+  f.axes.col(1) = cr * n - sr * up;
+  f.axes.col(2) = sr * n + cr * up;
+  f.origin = Eigen::Vector3d(a.x + h * dx, a.y + h * dy, 0) + (s - sc) * t;  // beyond an end: along its tangent
+  return f;
+}
+
+Station Alignment::project(const Eigen::Vector3d& p, double hint) const {
+  double s = hint;
+  if (!(s >= 0)) {
+    // The nearest node in plan.
+    double best = INFINITY;
+    for (const Node& n : nodes_) {
+      const double d = (p.x() - n.x) * (p.x() - n.x) + (p.y() - n.y) * (p.y() - n.y);
+      if (d < best) best = d, s = n.s;
+    }
+  }
+  // Newton on (p - c(s)) . t(s) = 0 in plan; its derivative is
+  // -(1 - kappa (p - c) . n).
+  for (int i = 0; i < 20; ++i) {
+    const Frame f = at(s);
+    const Eigen::Vector2d d(p.x() - f.origin.x(), p.y() - f.origin.y());
+    const Eigen::Vector2d t(f.axes(0, 0), f.axes(1, 0)), n(-t.y(), t.x());
+    const double step = d.dot(t) / std::max(0.1, 1 - f.curvature * d.dot(n));
+    s += step;
+    if (std::abs(step) < 1e-12) break;
+  }
+  const Frame f = at(s);
+  const Eigen::Vector3d local = f.axes.transpose() * (p - f.origin);
+  return {s, local.y(), local.z()};
+}
+
+double balancing_speed(double radius, double cant, double g) { return std::sqrt(g * radius * cant / kCantBase); }
+
+double cant_deficiency(double radius, double cant, double v, double g) {
+  return kCantBase * v * v / (g * radius) - cant;
+}
+
+double unbalanced_acceleration(double radius, double cant, double v, double g) {
+  const double phi = std::asin(cant / kCantBase);
+  return v * v / radius * std::cos(phi) - g * std::sin(phi);
+}
+
+double overturning_speed(double radius, double cant, double cg_height, double g) {
+  const double t = std::tan(std::asin(cant / kCantBase)), half = kCantBase / 2;
+  return std::sqrt(g * radius * (half + cg_height * t) / (cg_height - half * t));
+}
+
+double nadal_limit(double flange_angle, double friction) {
+  const double t = std::tan(flange_angle);
+  return (t - friction) / (1 + friction * t);
+}
+
+}  // namespace derail::alignment
