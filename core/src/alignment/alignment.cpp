@@ -69,14 +69,8 @@ Alignment::Alignment(const std::vector<SegmentSpec>& segments) {
     for (int k = 1; k <= steps; ++k) {
       const Node& a = nodes_.back();
       const double b = p.s0 + p.length * k / steps;
-      const double h = (b - a.s) / 2, mid = (b + a.s) / 2;
-      double dx = 0, dy = 0;
-      for (int q = 0; q < 5; ++q) {
-        const double th = heading_at(p, mid + h * kGaussX[q]);
-        dx += kGaussW[q] * std::cos(th);
-        dy += kGaussW[q] * std::sin(th);
-      }
-      nodes_.push_back({b, a.x + h * dx, a.y + h * dy, heading_at(p, b)});
+      const Eigen::Vector2d d = advance(p, a.s, b);
+      nodes_.push_back({b, a.x + d.x(), a.y + d.y(), heading_at(p, b)});
     }
   }
 }
@@ -92,6 +86,16 @@ int Alignment::piece_at(double s) const {
   const auto it = std::upper_bound(pieces_.begin(), pieces_.end(), s,
                                    [](double v, const Piece& p) { return v < p.s0; });
   return std::max(0, int(it - pieces_.begin()) - 1);
+}
+
+Eigen::Vector2d Alignment::advance(const Piece& p, double from, double to) {
+  const double h = (to - from) / 2, mid = (to + from) / 2;
+  Eigen::Vector2d d(0, 0);
+  for (int q = 0; q < 5; ++q) {
+    const double th = heading_at(p, mid + h * kGaussX[q]);
+    d += kGaussW[q] * Eigen::Vector2d(std::cos(th), std::sin(th));
+  }
+  return h * d;
 }
 
 double Alignment::heading_at(const Piece& p, double s) {
@@ -111,13 +115,7 @@ Frame Alignment::at(double s) const {
   // Integrate from the node at or before sc.
   auto it = std::upper_bound(nodes_.begin(), nodes_.end(), sc, [](double v, const Node& n) { return v < n.s; });
   const Node& a = *(it == nodes_.begin() ? it : it - 1);
-  const double h = (sc - a.s) / 2, mid = (sc + a.s) / 2;
-  double dx = 0, dy = 0;
-  for (int q = 0; q < 5; ++q) {
-    const double th = heading_at(p, mid + h * kGaussX[q]);
-    dx += kGaussW[q] * std::cos(th);
-    dy += kGaussW[q] * std::sin(th);
-  }
+  const Eigen::Vector2d d = advance(p, a.s, sc);
   const double u = (sc - p.s0) / p.length;
   f.heading = heading_at(p, sc);
   f.curvature = p.k0 + (p.k1 - p.k0) * u;
@@ -132,7 +130,7 @@ Frame Alignment::at(double s) const {
   // Turned about the tangent by -roll: the right rail (at -y) rises.
   f.axes.col(1) = cr * n - sr * up;
   f.axes.col(2) = sr * n + cr * up;
-  f.origin = Eigen::Vector3d(a.x + h * dx, a.y + h * dy, 0) + (s - sc) * t;  // beyond an end: along its tangent
+  f.origin = Eigen::Vector3d(a.x + d.x(), a.y + d.y(), 0) + (s - sc) * t;  // beyond an end: along its tangent
   return f;
 }
 

@@ -98,6 +98,9 @@ class Alignment {
   };
   int piece_at(double s) const;
   static double heading_at(const Piece& p, double s);
+  // The centre line's plan displacement from station `from` to `to` within
+  // piece p (5-point Gauss-Legendre on the heading).
+  static Eigen::Vector2d advance(const Piece& p, double from, double to);
   std::vector<Piece> pieces_;
   std::vector<Node> nodes_;
   double length_ = 0;
