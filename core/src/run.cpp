@@ -288,19 +288,16 @@ std::string events_csv(const std::vector<Event>& events) {
 void running_stability_json(JsonWriter& j, const RunningStability& st) {
   auto peak = [&j](const char* key, const WindowPeak& p) {
     j.begin_object(key);
-    if (p.valid) j.value("value", p.value).value("time", p.time).value("speed", p.speed).value("where", p.subject);
+    if (p.valid)
+      j.value("value", p.value).value("limit", p.limit).value("time", p.time).value("speed", p.speed).value("where", p.subject);
     else j.value("value", std::nan(""));  // null: the run is shorter than the window
     j.end_object();
   };
   j.begin_object("running_stability");
-  j.value("axle_load", st.axle_load).value("bogie_mass", st.bogie_mass);
   peak("sum_y_rms_2m", st.sum_y_rms_short);
   peak("sum_y_rms_100m", st.sum_y_rms_long);
-  j.value("sum_y_rms_limit", st.sum_y_rms_limit);
   peak("frame_lateral_acceleration_rms_100m", st.frame_acceleration_rms);
-  j.value("frame_lateral_acceleration_rms_limit", st.frame_acceleration_rms_limit);
   peak("frame_lateral_acceleration_peak", st.frame_acceleration_peak);
-  j.value("frame_lateral_acceleration_peak_limit", st.frame_acceleration_peak_limit);
   j.begin_object("ramp_down");
   j.value("deceleration", st.deceleration).value("result", st.ramp);
   if (st.ramp != "none") {

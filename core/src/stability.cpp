@@ -17,9 +17,10 @@ namespace {
 // samples from `first` on, whose window is full.
 WindowPeak sliding_rms_peak(const std::vector<double>& v, const std::vector<double>& distance,
                             const std::vector<double>& time, const std::vector<double>& speed, double window,
-                            const std::string& subject) {
+                            const std::string& subject, double limit) {
   WindowPeak p;
   p.subject = subject;
+  p.limit = limit;
   double sum2 = 0;
   size_t j = 0;
   for (size_t i = 0; i < v.size(); ++i) {
@@ -27,13 +28,13 @@ WindowPeak sliding_rms_peak(const std::vector<double>& v, const std::vector<doub
     while (distance[i] - distance[j] > window) sum2 -= v[j] * v[j], ++j;
     if (distance[i] - distance.front() < window) continue;
     const double rms = std::sqrt(std::max(0.0, sum2) / double(i - j + 1));
-    if (!p.valid || rms > p.value) p = {rms, time[i], speed[i], subject, true};
+    if (!p.valid || rms > p.value) p = {rms, limit, time[i], speed[i], subject, true};
   }
   return p;
 }
 
-void keep_larger(WindowPeak& best, const WindowPeak& p) {
-  if (p.valid && (!best.valid || p.value > best.value)) best = p;
+void keep_worse(WindowPeak& worst, const WindowPeak& p) {
+  if (p.valid && (!worst.valid || p.ratio() > worst.ratio())) worst = p;
 }
 
 std::string number(double v) {
@@ -71,9 +72,16 @@ StabilityRecorder::StabilityRecorder(const Scenario& scenario, const World& worl
   frames_ = world.bodies_with_role(BodyRole::BogieFrame);
   for (const BodyId id : wheelsets_) wheelset_names_.push_back(world.bodies()[size_t(id.index)].name);
   for (const BodyId id : frames_) frame_names_.push_back(world.bodies()[size_t(id.index)].name);
-  axle_load_ = 2 * world.static_wheel_load();
-  const double wheelset_mass = scenario.vehicle.wheelset.mass;
-  for (const BodyId id : frames_) bogie_mass_ = std::max(bogie_mass_, world.bodies()[size_t(id.index)].mass + 2 * wheelset_mass);
+  // The limits from each bogie's static load (layout order: the frames and
+  // wheelsets are built bogie by bogie, front to back).
+  const VehicleLayout layout = layout_vehicle(scenario);
+  const double g = scenario.simulation.gravity, wheelset_mass = scenario.vehicle.wheelset.mass;
+  for (const BogieLayout& b : layout.bogies) {
+    const double axle_load = ((b.carried_mass + b.spec->frame.mass) / 2 + wheelset_mass) * g;  // 2 Q0
+    const double bogie_tonnes = (b.spec->frame.mass + 2 * wheelset_mass) / 1000;
+    for (int k = 0; k < 2; ++k) sum_y_limit_.push_back((10e3 + axle_load / 3) / 2);
+    frame_peak_limit_.push_back(12 - bogie_tonnes / 5);
+  }
   sum_y_.resize(wheelsets_.size());
   y_.resize(wheelsets_.size());
   frame_ay_.resize(frames_.size());
@@ -93,19 +101,15 @@ void StabilityRecorder::observe(const World& world) {
 
 RunningStability StabilityRecorder::result() const {
   RunningStability r;
-  r.axle_load = axle_load_;
-  r.sum_y_rms_limit = (10e3 + axle_load_ / 3) / 2;  // 2 Q0 / 3 = P0 / 3
-  r.bogie_mass = bogie_mass_;
-  r.frame_acceleration_peak_limit = 12 - bogie_mass_ / 1000 / 5;
-  r.frame_acceleration_rms_limit = r.frame_acceleration_peak_limit / 2;
   r.deceleration = scenario_.vehicle.deceleration;
   if (time_.empty()) return r;
   r.start_speed = speed_.front();
   r.end_speed = speed_.back();
 
   for (size_t k = 0; k < wheelsets_.size(); ++k) {
-    keep_larger(r.sum_y_rms_short, sliding_rms_peak(sum_y_[k], distance_, time_, speed_, kShortWindow, wheelset_names_[k]));
-    keep_larger(r.sum_y_rms_long, sliding_rms_peak(sum_y_[k], distance_, time_, speed_, kLongWindow, wheelset_names_[k]));
+    const double limit = sum_y_limit_[k];
+    keep_worse(r.sum_y_rms_short, sliding_rms_peak(sum_y_[k], distance_, time_, speed_, kShortWindow, wheelset_names_[k], limit));
+    keep_worse(r.sum_y_rms_long, sliding_rms_peak(sum_y_[k], distance_, time_, speed_, kLongWindow, wheelset_names_[k], limit));
   }
   // EN 14363 filters the frame's acceleration; a 10 Hz 4-pole Butterworth,
   // zero-phase, keeps the hunting (2-8 Hz) and drops the wheel-rail
@@ -115,9 +119,11 @@ RunningStability StabilityRecorder::result() const {
     const LowPassFilter lp = butterworth_lowpass(4, 10.0, rate);
     for (size_t k = 0; k < frames_.size(); ++k) {
       const std::vector<double> a = filtfilt(lp, frame_ay_[k]);
-      keep_larger(r.frame_acceleration_rms, sliding_rms_peak(a, distance_, time_, speed_, kLongWindow, frame_names_[k]));
+      const double peak_limit = frame_peak_limit_[k];
+      keep_worse(r.frame_acceleration_rms,
+                 sliding_rms_peak(a, distance_, time_, speed_, kLongWindow, frame_names_[k], peak_limit / 2));
       for (size_t i = 0; i < a.size(); ++i)
-        keep_larger(r.frame_acceleration_peak, {std::abs(a[i]), time_[i], speed_[i], frame_names_[k], true});
+        keep_worse(r.frame_acceleration_peak, {std::abs(a[i]), peak_limit, time_[i], speed_[i], frame_names_[k], true});
     }
   }
 

@@ -10,6 +10,7 @@
 
 #include "derail/stability.hpp"
 #include "derail/suspension.hpp"
+#include "derail/vehicle_layout.hpp"
 #include "test_support.hpp"
 
 namespace derail {
@@ -187,6 +188,7 @@ TEST(Secondary, TrainsetAt300KmhDecaysFrom3mm) {
 RunningStability run_stability(const Scenario& s) {
   World w(s);
   StabilityRecorder rec(s, w);
+  rec.observe(w);  // t = 0, as a run samples it
   const long steps = std::lround(s.simulation.duration / s.simulation.time_step);
   for (long i = 0; i < steps; ++i) {
     w.step();
@@ -201,13 +203,30 @@ RunningStability run_stability(const Scenario& s) {
 TEST(Stability, SumYWithinItsLimitAt330Kmh) {
   const Scenario s = test::load(kHst, {parse_override("vehicle.speed=330 km/h"), parse_override("expect=null")});
   const RunningStability r = run_stability(s);
-  EXPECT_NEAR(r.sum_y_rms_limit, (10e3 + 2 * World(s).static_wheel_load() / 3) / 2, 1e-6);
   ASSERT_TRUE(r.sum_y_rms_short.valid);
+  // Each wheelset's own limit, from its axle load by hand: a power car's
+  // ((53 t / 2 + 3.7 t) / 2 + 1.9 t) g = 166.7 kN, a Jacobs bogie's
+  // ((24 t + 3 t) / 2 + 1.9 t) g, an end trailer bogie's ((12 t + 3 t) / 2 + 1.9 t) g.
+  const double g = s.simulation.gravity;
+  std::map<std::string, double> axle_load;
+  for (const BogieLayout& b : layout_vehicle(s).bogies)
+    for (const std::string& w : b.wheelsets)
+      axle_load[w] = (b.name.starts_with("car_1.") ? (53e3 / 2 + 3.7e3) / 2 + 1.9e3
+                      : b.carried_mass > 20e3     ? (24e3 + 3e3) / 2 + 1.9e3
+                                                  : (12e3 + 3e3) / 2 + 1.9e3) * g;
+  ASSERT_EQ(axle_load.size(), 14u);
+  EXPECT_NEAR(r.sum_y_rms_short.limit, (10e3 + axle_load.at(r.sum_y_rms_short.subject) / 3) / 2, 1e-6);
   EXPECT_GT(r.sum_y_rms_short.value, 0.0);
-  EXPECT_LT(r.sum_y_rms_short.value, r.sum_y_rms_limit) << r.sum_y_rms_short.subject;
+  EXPECT_LT(r.sum_y_rms_short.ratio(), 1.0) << r.sum_y_rms_short.subject;
   ASSERT_TRUE(r.sum_y_rms_long.valid);  // 3 s at 92 m/s: 275 m
-  EXPECT_LT(r.sum_y_rms_long.value, r.sum_y_rms_short.value);
-  EXPECT_LT(r.frame_acceleration_rms.value, r.frame_acceleration_rms_limit);
+  EXPECT_LT(r.sum_y_rms_long.ratio(), r.sum_y_rms_short.ratio());
+  EXPECT_LT(r.frame_acceleration_rms.ratio(), 1.0) << r.frame_acceleration_rms.subject;
+  EXPECT_LT(r.frame_acceleration_peak.ratio(), 1.0) << r.frame_acceleration_peak.subject;
+  // A frame's limits from its bogie's mass: 3.7 t + 2 x 1.9 t = 7.5 t on
+  // the power car, 3 t + 3.8 t on a trailer.
+  const double bogie_t = r.frame_acceleration_peak.subject.starts_with("car_1.") ? 7.5 : 6.8;
+  EXPECT_NEAR(r.frame_acceleration_peak.limit, 12 - bogie_t / 5, 1e-12);
+  EXPECT_NEAR(r.frame_acceleration_rms.limit * 2, 12 - (r.frame_acceleration_rms.subject.starts_with("car_1.") ? 7.5 : 6.8) / 5, 1e-12);
 }
 
 // Must-hold 4: the trainset derailed at 300 km/h onto each DCP type runs

@@ -28,13 +28,16 @@ inline constexpr double kLongWindow = 100.0;
 // seconds judge whether one did.
 inline constexpr double kRampHold = 3.0;
 
-// A largest value of a sliding rms, where and for what.
+// The worst value of a stability quantity against its limit: of all
+// wheelsets (or frames), the one nearest its own limit, where and when.
 struct WindowPeak {
   double value = 0;        // SI
+  double limit = 0;        // SI, that wheelset's or frame's
   double time = 0;         // [s] at the window's end
   double speed = 0;        // [m/s] there
   std::string subject;     // the wheelset or frame
   bool valid = false;      // false: the run is shorter than the window
+  double ratio() const { return value / limit; }
 };
 
 // Maximum wheelset |y| over one speed bin of a run.
@@ -45,14 +48,13 @@ struct AmplitudeBin {
 };
 
 struct RunningStability {
-  double axle_load = 0;                 // [N] static, 2 Q0 (the heaviest wheelset's)
-  WindowPeak sum_y_rms_short, sum_y_rms_long;  // [N]
-  double sum_y_rms_limit = 0;           // [N] (10 kN + 2 Q0 / 3) / 2, Q0 the static wheel load
-  WindowPeak frame_acceleration_rms;    // [m/s^2] 10 Hz low-pass, 100 m windows
-  WindowPeak frame_acceleration_peak;   // [m/s^2] 10 Hz low-pass, largest |value|
-  double frame_acceleration_rms_limit = 0;   // [m/s^2] (12 - m+/5) / 2, m+ the bogie's mass in t
-  double frame_acceleration_peak_limit = 0;  // [m/s^2] 12 - m+/5
-  double bogie_mass = 0;                // [kg] m+: frame and wheelsets, the heaviest bogie
+  // Sigma Y's rms [N] against (10 kN + 2 Q0 / 3) / 2, Q0 the wheelset's
+  // static wheel load (2 Q0 its axle load).
+  WindowPeak sum_y_rms_short, sum_y_rms_long;
+  // The bogie frames' lateral acceleration [m/s^2], 10 Hz low-pass: its rms
+  // over 100 m against (12 - m+/5) / 2 and its largest |value| against
+  // 12 - m+/5, m+ the bogie's mass (frame and wheelsets) in t.
+  WindowPeak frame_acceleration_rms, frame_acceleration_peak;
   // The ramp-down: "none" (constant speed), "found" (the limit cycle died
   // out at critical_speed), "stable" (no hunting in the last second of the
   // hold: the critical speed lies above the start speed), "unsettled" (the
@@ -96,7 +98,7 @@ class StabilityRecorder {
   const Scenario& scenario_;
   std::vector<BodyId> wheelsets_, frames_;
   std::vector<std::string> wheelset_names_, frame_names_;
-  double axle_load_ = 0, bogie_mass_ = 0;
+  std::vector<double> sum_y_limit_, frame_peak_limit_;  // per wheelset [N], per frame [m/s^2]
   // Per step: time, the leading wheelset's distance run and speed; per
   // wheelset Sigma Y and y; per frame lateral acceleration.
   std::vector<double> time_, distance_, speed_;
