@@ -29,6 +29,7 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
+#include "alignment/alignment.hpp"
 #include "derail/filter.hpp"
 #include "derail/units.hpp"
 #include "derail/vehicle_layout.hpp"
@@ -397,8 +398,18 @@ void serialize(A& a, SideBarrierSpec& x) {
 }
 
 template <class A>
+void serialize(A& a, AlignmentSegmentSpec& x) {
+  a.string("type", x.type, kRequired);
+  a.quantity("length", x.length, dim::length, kRequired);
+  a.quantity("radius", x.radius, dim::length);
+  a.string("direction", x.direction);
+  a.quantity("cant", x.cant, dim::length);
+}
+
+template <class A>
 void serialize(A& a, TrackSpec& x) {
   a.quantity("length", x.length, dim::length);
+  a.sequence("alignment", x.alignment, Need::optional);
   a.quantity("gauge", x.gauge, dim::length);
   a.quantity("friction", x.friction, dim::none);
   a.mapping("rail", x.rail);
@@ -1547,6 +1558,30 @@ void validate_expect(const Scenario& s, const Validator& v) {
   }
 }
 
+// A scenario on an alignment (docs/alignment.md): every transition at
+// least as long as the vehicle (its cant would twist the vehicle between
+// two segments at once), and only what follows the alignment so far.
+void validate_curved(const Scenario& s, const Validator& v, double vehicle_length) {
+  const TrackSpec& tr = s.track;
+  // A train's: its longest car, from its first to its last wheelset.
+  if (s.train) {
+    vehicle_length = 0;
+    for (const CarLayout& c : layout_vehicle(s).cars)
+      if (c.body) vehicle_length = std::max(vehicle_length, c.body->bogie_centres + c.bogie->wheelbase);
+  }
+  const std::string what = s.train ? " longest car" : " vehicle";
+  for (std::size_t i = 0; i < tr.alignment.size(); ++i) {
+    const AlignmentSegmentSpec& a = tr.alignment[i];
+    if (a.type == "transition" && a.length < vehicle_length)
+      v.out_of_range(item_path("track.alignment", i) + ".length", a.length, dim::length,
+                     "length >= " + format_bound(vehicle_length, dim::length) + ", the" + what + "'s length");
+  }
+  if (s.derailment_device)
+    v.fail_at("derailment_device", "is not laid on an alignment yet (expected a straight track: no track.alignment)");
+  if (!s.containment.empty())
+    v.fail_at("containment", "DCP walls do not follow an alignment yet (expected a straight track: no track.alignment)");
+}
+
 // A damper at key path `p`; `yaw`: a pair that needs its spacing.
 void validate_damper(const Validator& v, const std::string& p, const DamperSpec& d, bool yaw) {
   v.positive(p + ".damping", d.damping, dim::damping);
@@ -1936,6 +1971,7 @@ void validate(const Scenario& s, const ReadContext& ctx) {
                        " is 1 m clear of the track end");
   }
 
+  if (!tr.alignment.empty()) validate_curved(s, v, vehicle_length);
   validate_derailment(s, v, layout.front);
   if (s.expect) validate_expect(s, v);
 }
@@ -2167,6 +2203,54 @@ bool is_output_name(const std::string& name) {
          std::all_of(name.begin(), name.end(), [](char ch) { return is_key_char(ch) || ch == '-'; });
 }
 
+// The alignment's segments (docs/alignment.md), and the track's length
+// from them. Runs before validate(), which checks the rest against that
+// length.
+void complete_alignment(Scenario& s, const Validator& v) {
+  TrackSpec& tr = s.track;
+  if (tr.alignment.empty()) return;
+  using dim::length;
+  std::vector<alignment::SegmentSpec> segments;
+  double total = 0;
+  for (std::size_t i = 0; i < tr.alignment.size(); ++i) {
+    const AlignmentSegmentSpec& a = tr.alignment[i];
+    const std::string p = item_path("track.alignment", i);
+    alignment::SegmentSpec g;
+    if (a.type == "straight") g.kind = alignment::SegmentSpec::Kind::straight;
+    else if (a.type == "transition") g.kind = alignment::SegmentSpec::Kind::transition;
+    else if (a.type == "curve") g.kind = alignment::SegmentSpec::Kind::curve;
+    else v.fail_at(p + ".type", "'" + a.type + "' is not a segment type (expected straight, transition or curve)");
+    v.positive(p + ".length", a.length, length);
+    if (a.type == "curve") {
+      v.positive(p + ".radius", a.radius, length);
+      if (a.direction != "left" && a.direction != "right")
+        v.fail_at(p + ".direction", "'" + a.direction + "' is not a direction (expected left or right)");
+      v.range(p + ".cant", a.cant, length, 0.0, false, alignment::kMaxCant, false);
+    } else {
+      if (a.radius != 0) v.fail_at(p + ".radius", "a " + a.type + " has no radius (only a curve has)");
+      if (a.cant != 0)
+        v.fail_at(p + ".cant", "a " + a.type + " has no cant of its own (a transition ramps its neighbours')");
+    }
+    g.length = a.length;
+    g.radius = a.radius;
+    g.left = a.direction == "left";
+    g.cant = a.cant;
+    segments.push_back(g);
+    total += a.length;
+  }
+  try {
+    alignment::Alignment check(segments);
+  } catch (const alignment::AlignmentError& e) {
+    const std::string p = item_path("track.alignment", std::size_t(e.index));
+    const std::string what = e.what();
+    v.fail_at(p, what.substr(what.find(": ") + 2));
+  }
+  if (v.present("track.length") && std::abs(tr.length - total) > 1e-9 * total)
+    v.out_of_range("track.length", tr.length, length,
+                   "length = " + format_bound(total, length) + ", the alignment's, or no length");
+  tr.length = total;
+}
+
 // Fills what the loader derives: filter names, the CFC order. Runs before
 // validate() so that the resolved scenario names every filter.
 void complete_filters(Scenario& s, const Validator& v) {
@@ -2308,6 +2392,7 @@ Scenario compile(const std::string& text, const std::string& display_name,
   Reader::read_mapping(root, "", s, ctx);
   s.source_path = source_path;
   complete_filters(s, Validator(ctx));
+  complete_alignment(s, Validator(ctx));
   validate(s, ctx);
   check_profiles(s, Validator(ctx));
   check_limits(s, Validator(ctx), limits);

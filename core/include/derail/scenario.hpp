@@ -219,8 +219,21 @@ struct ContainmentSpec {
   }
 };
 
+// One segment of the track's alignment (docs/alignment.md): a straight, a
+// transition (clothoid, ramping curvature and cant between its
+// neighbours) or a circular curve.
+struct AlignmentSegmentSpec {
+  std::string type;                // straight, transition or curve
+  double length = 0;               // [m]
+  double radius = 0;               // [m] curve only
+  std::string direction = "left";  // curve only: left or right
+  double cant = 0;                 // [m] curve only: the outer rail's superelevation
+};
+
 struct TrackSpec {
-  double length = 100;             // [m]
+  double length = 100;             // [m] with an alignment: its length
+  // Absent or empty: straight along x. Present: the segments end to end.
+  std::vector<AlignmentSegmentSpec> alignment;
   double gauge = 1.435;            // [m] between gauge points, 14 mm below the rail top
   double friction = 0.3;           // wheel-rail friction coefficient (study section 2)
   RailSpec rail;
