@@ -2210,16 +2210,12 @@ void complete_alignment(Scenario& s, const Validator& v) {
   TrackSpec& tr = s.track;
   if (tr.alignment.empty()) return;
   using dim::length;
-  std::vector<alignment::SegmentSpec> segments;
   double total = 0;
   for (std::size_t i = 0; i < tr.alignment.size(); ++i) {
     const AlignmentSegmentSpec& a = tr.alignment[i];
     const std::string p = item_path("track.alignment", i);
-    alignment::SegmentSpec g;
-    if (a.type == "straight") g.kind = alignment::SegmentSpec::Kind::straight;
-    else if (a.type == "transition") g.kind = alignment::SegmentSpec::Kind::transition;
-    else if (a.type == "curve") g.kind = alignment::SegmentSpec::Kind::curve;
-    else v.fail_at(p + ".type", "'" + a.type + "' is not a segment type (expected straight, transition or curve)");
+    if (a.type != "straight" && a.type != "transition" && a.type != "curve")
+      v.fail_at(p + ".type", "'" + a.type + "' is not a segment type (expected straight, transition or curve)");
     v.positive(p + ".length", a.length, length);
     if (a.type == "curve") {
       v.positive(p + ".radius", a.radius, length);
@@ -2231,15 +2227,10 @@ void complete_alignment(Scenario& s, const Validator& v) {
       if (a.cant != 0)
         v.fail_at(p + ".cant", "a " + a.type + " has no cant of its own (a transition ramps its neighbours')");
     }
-    g.length = a.length;
-    g.radius = a.radius;
-    g.left = a.direction == "left";
-    g.cant = a.cant;
-    segments.push_back(g);
     total += a.length;
   }
   try {
-    alignment::Alignment check(segments);
+    alignment::Alignment check(alignment::segments_of(tr.alignment));
   } catch (const alignment::AlignmentError& e) {
     const std::string p = item_path("track.alignment", std::size_t(e.index));
     const std::string what = e.what();

@@ -26,10 +26,12 @@ struct Span {
 
 }  // namespace
 
-void World::Impl::add_track_object(std::unique_ptr<btCollisionObject> obj, int grp) {
+void World::Impl::add_track_object(std::unique_ptr<btCollisionObject> obj, int grp,
+                                   std::optional<std::array<double, 2>> stations) {
   btVector3 lo, hi;
   obj->getCollisionShape()->getAabb(obj->getWorldTransform(), lo, hi);
-  track_slots.push_back({lo.x(), hi.x(), grp, false, false});
+  if (stations) track_slots.push_back({(*stations)[0], (*stations)[1], grp, false, false});
+  else track_slots.push_back({lo.x(), hi.x(), grp, false, false});
   track_objects.push_back(std::move(obj));
 }
 

@@ -105,15 +105,49 @@ void World::Impl::describe_body(int body, const std::string& category, const std
   scene.objects.push_back(std::move(o));
 }
 
+double World::Impl::segment_length() const {
+  if (!curved) return kSegment;
+  // Chords of the sharpest curve within 0.5 mm of it: sagitta L^2 / (8 R).
+  double r = INFINITY;
+  for (const AlignmentSegmentSpec& a : scenario.track.alignment)
+    if (a.type == "curve") r = std::min(r, a.radius);
+  return std::clamp(std::sqrt(8 * r * 5e-4), 0.25, kSegment);
+}
+
+Vec3 World::Impl::to_world(const Vec3& track) const {
+  if (!curved) return track;
+  const alignment::Frame f = alignment.at(track.x());
+  return f.origin + f.axes * Vec3(0, track.y(), track.z());
+}
+
+Eigen::Quaterniond World::Impl::track_rotation(double station) const {
+  if (!curved) return Eigen::Quaterniond::Identity();
+  return Eigen::Quaterniond(alignment.at(station).axes);
+}
+
 int World::Impl::add_track_box(const std::string& name, const std::string& category,
-                               const Vec3& half, const Vec3& centre, int grp, ObjectKind kind,
-                               int index, const Eigen::Quaterniond& rotation) {
+                               const Vec3& half, const Vec3& track_centre, int grp, ObjectKind kind,
+                               int index, const Eigen::Quaterniond& track_orientation) {
   // Boxes of one size share a shape (looked up by the size asked for: the
   // shape's own half extents come back through its margin, rounded).
   btCollisionShape*& shape = box_shapes[{half.x(), half.y(), half.z()}];
   if (!shape) shape = keep(std::make_unique<btBoxShape>(to_bt(half)));
   auto obj = std::make_unique<btCollisionObject>();
   obj->setCollisionShape(shape);
+  // Laid in track coordinates, turned with the track frame at its station.
+  const Vec3 centre = to_world(track_centre);
+  const Eigen::Quaterniond rotation = track_rotation(track_centre.x()) * track_orientation;
+  std::optional<std::array<double, 2>> stations;
+  if (curved) {
+    btVector3 lo, hi;
+    btTransform local;
+    local.setIdentity();
+    local.setOrigin(to_bt(track_centre));
+    local.setRotation(btQuaternion(track_orientation.x(), track_orientation.y(), track_orientation.z(),
+                                   track_orientation.w()));
+    shape->getAabb(local, lo, hi);
+    stations = std::array<double, 2>{lo.x(), hi.x()};
+  }
   btTransform t;
   t.setIdentity();
   t.setOrigin(to_bt(centre));
@@ -134,7 +168,7 @@ int World::Impl::add_track_box(const std::string& name, const std::string& categ
   obj->setUserIndex(int(kind));
   obj->setUserIndex2(index);
   if (category != "rail" && category != "device") add_impact_target(*obj, m, kind, index, name);
-  add_track_object(std::move(obj), grp);
+  add_track_object(std::move(obj), grp, stations);
 
   SceneObject o;
   o.name = name;
@@ -194,7 +228,7 @@ void World::Impl::add_rail_head(const std::string& name, double side, int grp, i
   const TrackSpec& tr = scenario.track;
   const ProfileTable table = read_rail_profile(tr.rail.profile.path);
   const double origin = contact->rail_origin_y(side > 0 ? 0 : 1);
-  const int segments = std::max(1, int(std::ceil(tr.length / kSegment - 1e-9)));
+  const int segments = std::max(1, int(std::ceil(tr.length / segment_length() - 1e-9)));
   const double seg_len = tr.length / segments;
   std::vector<Eigen::Vector2d> contour;
   const int samples = int(std::ceil((table.max_y() - table.min_y()) / 0.0005));
@@ -221,9 +255,12 @@ void World::Impl::add_rail_head(const std::string& name, double side, int grp, i
   for (int i = 0; i < segments; ++i) {
     auto obj = std::make_unique<btCollisionObject>();
     obj->setCollisionShape(shape);
+    const double station = (i + 0.5) * seg_len;
+    const Eigen::Quaterniond q = track_rotation(station);
     btTransform t;
     t.setIdentity();
-    t.setOrigin(btVector3((i + 0.5) * seg_len, origin, 0));
+    t.setOrigin(to_bt(to_world(Vec3(station, origin, 0))));
+    t.setRotation(btQuaternion(q.x(), q.y(), q.z(), q.w()));
     obj->setWorldTransform(t);
     obj->setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT);
     obj->setActivationState(ISLAND_SLEEPING);
@@ -232,15 +269,23 @@ void World::Impl::add_rail_head(const std::string& name, double side, int grp, i
     obj->setUserIndex(int(ObjectKind::rail));
     obj->setUserIndex2(index);
     mark_joined_ends(*obj, i > 0, i < segments - 1);
-    add_track_object(std::move(obj), grp);
+    std::optional<std::array<double, 2>> stations;
+    if (curved) stations = std::array<double, 2>{station - seg_len / 2, station + seg_len / 2};
+    add_track_object(std::move(obj), grp, stations);
   }
-  SceneObject o;
-  o.name = name;
-  o.category = "rail";
-  o.pose.position = Vec3(tr.length / 2, head_centre, -kRailHeadHeight / 2);
-  o.parts.push_back(box_part(Vec3(tr.length / 2, head_width / 2, kRailHeadHeight / 2)));
-  o.colour = colour_of("rail");
-  scene.objects.push_back(std::move(o));
+  // One box for a straight rail, one per segment along a curve.
+  const int drawn = curved ? segments : 1;
+  for (int i = 0; i < drawn; ++i) {
+    const double piece = tr.length / drawn, station = (i + 0.5) * piece;
+    SceneObject o;
+    o.name = drawn == 1 ? name : name + "." + std::to_string(i);
+    o.category = "rail";
+    o.pose.position = to_world(Vec3(station, head_centre, -kRailHeadHeight / 2));
+    o.pose.orientation = track_rotation(station);
+    o.parts.push_back(box_part(Vec3(piece / 2, head_width / 2, kRailHeadHeight / 2)));
+    o.colour = colour_of("rail");
+    scene.objects.push_back(std::move(o));
+  }
 }
 
 // A long object along the track (slab, barrier, DCP wall) as boxes of at
@@ -250,6 +295,7 @@ std::pair<int, int> World::Impl::add_track_run(const std::string& name, const st
                                                double x0, double x1, const Eigen::Vector2d& half_yz,
                                                const Eigen::Vector2d& centre_yz, int grp,
                                                ObjectKind kind, int index, double segment) {
+  if (curved) segment = std::min(segment, segment_length());
   const int n = std::max(1, int(std::ceil((x1 - x0) / segment - 1e-9)));
   const double len = (x1 - x0) / n;
   int first = -1, last = -1;
@@ -693,6 +739,10 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   info.m_numIterations = s.simulation.solver_iterations;
   info.m_splitImpulse = 1;  // penetration recovery without adding energy
 
+  if (!s.track.alignment.empty()) {
+    alignment = alignment::Alignment(alignment::segments_of(s.track.alignment));
+    curved = true;
+  }
   contact = std::make_unique<WheelRailContact>(read_wheel_profile(s.vehicle.wheelset.profile.path),
                                                read_rail_profile(s.track.rail.profile.path),
                                                s.track, s.vehicle.wheelset, s.contact);

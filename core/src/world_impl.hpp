@@ -9,11 +9,13 @@
 #include <map>
 #include <tuple>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <btBulletDynamicsCommon.h>
 
+#include "alignment/alignment.hpp"
 #include "collision_cull.hpp"
 #include "impact/impact.hpp"
 #include "seam_filter.hpp"
@@ -336,6 +338,10 @@ struct World::Impl {
   std::vector<Seat> seat_defs;
   std::vector<SideBearer> bearers;
   std::vector<Pivot> pivots;
+  // The track's alignment (docs/alignment.md): `curved` when the scenario
+  // gives one; a straight track is laid and run in world coordinates.
+  alignment::Alignment alignment = alignment::Alignment::straight(1.0);
+  bool curved = false;
   std::vector<SecondaryMount> mounts;  // secondary suspensions, one per body on a bogie
   std::vector<SecondaryState> secondary_states;
   std::vector<Coupler> couplers;
@@ -405,7 +411,16 @@ struct World::Impl {
   void begin_wall_step();          // before either: the load cells' forces of this step start at 0
   void end_wall_step(double t);    // after either
   // Track objects (track_window.cpp).
-  void add_track_object(std::unique_ptr<btCollisionObject> obj, int grp);
+  // `stations`: its extent along the track; absent, its world x extent
+  // (the same on a straight track).
+  void add_track_object(std::unique_ptr<btCollisionObject> obj, int grp,
+                        std::optional<std::array<double, 2>> stations = std::nullopt);
+  // Track coordinates (station, offset, height) to the world's, and the
+  // track frame's rotation at a station (identity on a straight track).
+  Vec3 to_world(const Vec3& track) const;
+  // Pieces of long track objects: 5 m, or chords within 0.5 mm of a curve.
+  double segment_length() const;
+  Eigen::Quaterniond track_rotation(double station) const;
   void index_track_objects();  // after the track is built
   void update_track_window();  // every kTrackWindowEvery steps
   void break_sleeper(int index, double force);

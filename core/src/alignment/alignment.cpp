@@ -159,6 +159,22 @@ Station Alignment::project(const Eigen::Vector3d& p, double hint) const {
   return {s, local.y(), local.z()};
 }
 
+std::vector<SegmentSpec> segments_of(const std::vector<AlignmentSegmentSpec>& spec) {
+  std::vector<SegmentSpec> out;
+  for (const AlignmentSegmentSpec& a : spec) {
+    SegmentSpec g;
+    g.kind = a.type == "curve" ? SegmentSpec::Kind::curve
+             : a.type == "transition" ? SegmentSpec::Kind::transition
+                                      : SegmentSpec::Kind::straight;
+    g.length = a.length;
+    g.radius = a.radius;
+    g.left = a.direction == "left";
+    g.cant = a.cant;
+    out.push_back(g);
+  }
+  return out;
+}
+
 double balancing_speed(double radius, double cant, double g) { return std::sqrt(g * radius * cant / kCantBase); }
 
 double cant_deficiency(double radius, double cant, double v, double g) {

@@ -1,7 +1,7 @@
 // Track alignment (issue 17): the track's centre line in plan and its cant,
 // as a design tool lays it out: straights, transitions (clothoids) and
 // circular curves, one after the other, each starting where the last one
-// ends with the same heading. Plain geometry, no Bullet, no scenario: the
+// ends with the same heading. Plain geometry, no Bullet: the
 // world will place the track and measure the vehicle in the frame this
 // gives at each station.
 //
@@ -15,6 +15,7 @@
 //    cant (the outer rail raised, the track turned about its centre line);
 //  - the inverse: a world point's station, and its lateral offset and
 //    height in that station's frame;
+//  - the scenario's track.alignment read into segments;
 //  - the textbook curving formulas the scenarios are checked against.
 // docs/alignment.md gives the conventions and the formulas.
 #pragma once
@@ -24,6 +25,8 @@
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "derail/scenario.hpp"
 
 namespace derail::alignment {
 
@@ -105,6 +108,10 @@ class Alignment {
   std::vector<Node> nodes_;
   double length_ = 0;
 };
+
+// The scenario's track.alignment as segments (the loader has checked the
+// fields; Alignment's constructor checks how they join).
+std::vector<SegmentSpec> segments_of(const std::vector<AlignmentSegmentSpec>& spec);
 
 // --- Curving formulas (docs/alignment.md) ------------------------------
 
