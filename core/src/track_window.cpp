@@ -52,14 +52,27 @@ void World::Impl::update_track_window() {
   // what it can travel before the next update.
   const double interval = double(kTrackWindowEvery) * dt;
   std::vector<Span> spans;
-  auto cover = [&](const btRigidBody& b) {
+  auto cover = [&](const btRigidBody& b, double* station) {
     btVector3 lo, hi;
     b.getCollisionShape()->getAabb(b.getWorldTransform(), lo, hi);
-    const double m = kTrackWindowMargin + 2 * std::abs(b.getLinearVelocity().x()) * interval;
-    spans.push_back({lo.x() - m, hi.x() + m});
+    if (!curved) {
+      const double m = kTrackWindowMargin + 2 * std::abs(b.getLinearVelocity().x()) * interval;
+      spans.push_back({lo.x() - m, hi.x() + m});
+      return;
+    }
+    // On a curve: the station of the box's centre, widened by its plan
+    // half-diagonal (a bound of its extent along the track).
+    const btVector3 mid = (lo + hi) / 2, half = (hi - lo) / 2;
+    double s = station ? *station : -1.0;
+    s = alignment.project(to_eigen(mid), s).s;
+    if (station) *station = s;
+    const double m = kTrackWindowMargin + 2 * b.getLinearVelocity().length() * interval +
+                     std::hypot(half.x(), half.y());
+    spans.push_back({s - m, s + m});
   };
-  for (const auto& b : rigid) cover(*b);
-  for (const auto& b : loose_sleepers) cover(*b);
+  if (curved) body_station.resize(rigid.size(), -1.0);
+  for (size_t i = 0; i < rigid.size(); ++i) cover(*rigid[i], curved ? &body_station[i] : nullptr);
+  for (const auto& b : loose_sleepers) cover(*b, nullptr);
   std::sort(spans.begin(), spans.end(), [](const Span& a, const Span& b) { return a.lo < b.lo; });
 
   // The objects those spans reach, as positions in track_by_x0, ascending.

@@ -750,6 +750,18 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   build_device();
   build_containment();
   build_vehicle();
+  if (curved) {
+    place_on_alignment();
+    wheelset_station.assign(wheelsets.size(), -1.0);  // found from scratch at the first step
+    for (double st = 0; st <= s.track.length; st += 1.0) {
+      const Vec3 o = alignment.at(st).origin;
+      for (int a = 0; a < 2; ++a) {
+        bounds_lo[a] = std::min(bounds_lo[a], o[a] - 50);
+        bounds_hi[a] = std::max(bounds_hi[a], o[a] + 50);
+      }
+    }
+    wheelset_frame.resize(wheelsets.size());
+  }
   if (s.contact.method == "table") contact->use_table();
   index_track_objects();
   update_track_window();

@@ -342,6 +342,14 @@ struct World::Impl {
   // gives one; a straight track is laid and run in world coordinates.
   alignment::Alignment alignment = alignment::Alignment::straight(1.0);
   bool curved = false;
+  // Per wheelset on a curved track: its station (the next projection's
+  // hint) and the track frame there this step (world_alignment.cpp).
+  std::vector<double> wheelset_station;
+  std::vector<alignment::Frame> wheelset_frame;
+  std::vector<double> body_station;      // per body, the track window's hint
+  // Where a body may go before the run is called unstable: the track's plan
+  // extent and 50 m beyond (world x, y).
+  double bounds_lo[2] = {-50, -50}, bounds_hi[2] = {50, 50};
   std::vector<SecondaryMount> mounts;  // secondary suspensions, one per body on a bogie
   std::vector<SecondaryState> secondary_states;
   std::vector<Coupler> couplers;
@@ -421,6 +429,14 @@ struct World::Impl {
   // Pieces of long track objects: 5 m, or chords within 0.5 mm of a curve.
   double segment_length() const;
   Eigen::Quaterniond track_rotation(double station) const;
+  // world_alignment.cpp: the vehicle set on the alignment (after
+  // build_vehicle), and the track frame at the station of world point p
+  // (`station`: the hint in, the station out).
+  void place_on_alignment();
+  alignment::Frame track_frame_at(const Vec3& p, double& station) const;
+  // Wheelset k's state in the track frame at its station (the world's on a
+  // straight track).
+  BodyState wheelset_in_track(size_t k) const;
   void index_track_objects();  // after the track is built
   void update_track_window();  // every kTrackWindowEvery steps
   void break_sleeper(int index, double force);

@@ -48,7 +48,11 @@ void World::Impl::apply_wheel_rail() {
   for (size_t k = 0; k < wheelsets.size(); ++k) {
     const int id = wheelsets[k].index;
     btRigidBody& rb = *rigid[size_t(id)];
-    const BodyState& s = states[size_t(id)];
+    // On a curve the element works in the track frame at the wheelset's
+    // station (its rails straight there), and its force is turned back.
+    if (curved) wheelset_frame[k] = track_frame_at(states[size_t(id)].position, wheelset_station[k]);
+    const BodyState s = wheelset_in_track(k);
+    const Mat3 to_track = curved ? Mat3(wheelset_frame[k].axes.transpose()) : Mat3::Identity();
     WheelsetState ws;
     ws.position = s.position;
     ws.rotation = rotation_of(s);
@@ -56,6 +60,7 @@ void World::Impl::apply_wheel_rail() {
     ws.angular_velocity = s.angular_velocity;
     ws.mass = infos[size_t(id)].mass;
     ws.inv_inertia = to_eigen(rb.getInvInertiaTensorWorld());
+    if (curved) ws.inv_inertia = to_track * ws.inv_inertia * to_track.transpose();
     contacts[k] = contact->compute(ws, dt, on_rail[k]);
     // A wheel clear of its rail head last step (beside it or above it) that
     // is now deep in it came in from the side: its flange back or outer edge
@@ -70,8 +75,8 @@ void World::Impl::apply_wheel_rail() {
     }
     if (active != on_rail[k]) contacts[k] = contact->compute(ws, dt, active);
     for (size_t side = 0; side < 2; ++side) previous_gap[k][side] = contacts[k].wheel[side].min_gap;
-    rb.applyCentralForce(to_bt(contacts[k].force));
-    rb.applyTorque(to_bt(contacts[k].torque));
+    rb.applyCentralForce(to_bt(to_track.transpose() * contacts[k].force));
+    rb.applyTorque(to_bt(to_track.transpose() * contacts[k].torque));
   }
 }
 
@@ -321,8 +326,12 @@ void World::Impl::check_state() const {
     else if (s.velocity.norm() > speed_limit) what = "speed exceeds 10x the initial speed";
     else if (s.angular_velocity.norm() > spin_limit)
       what = "angular speed exceeds that of a wheel rolling at 10x the initial speed";
-    else if (s.position.x() < -50 || s.position.x() > length + 50 || std::abs(s.position.y()) > 50 ||
-             s.position.z() < -10 || s.position.z() > 50)
+    else if (!curved && (s.position.x() < -50 || s.position.x() > length + 50 || std::abs(s.position.y()) > 50 ||
+                         s.position.z() < -10 || s.position.z() > 50))
+      what = "position left the world bounds";
+    else if (curved && (s.position.x() < bounds_lo[0] || s.position.x() > bounds_hi[0] ||
+                        s.position.y() < bounds_lo[1] || s.position.y() > bounds_hi[1] || s.position.z() < -10 ||
+                        s.position.z() > 50))
       what = "position left the world bounds";
     if (what) {
       std::ostringstream msg;
@@ -459,7 +468,7 @@ void World::Impl::update_hand_over() {
       // its tape circle is over the head again and it came down on it from
       // above. The gap between the two rules keeps a wheel at the edge from
       // flickering between them.
-      const BodyState& s = states[size_t(wheelsets[k].index)];
+      const BodyState s = wheelset_in_track(k);
       const Vec3 axle = rotation_of(s).col(1);
       const double sigma = side == 0 ? 1.0 : -1.0;
       const double b2b = scenario.vehicle.wheelset.back_to_back;
