@@ -28,6 +28,7 @@ TimeSeriesRecorder::TimeSeriesRecorder(const Scenario& scenario, const World& wo
     : scenario_(scenario), out_(out), rows_(&out) {
   for (size_t i = 0; i < world.bodies().size(); ++i) bodies_.push_back({int(i)});
   wheelsets_ = world.bodies_with_role(BodyRole::Wheelset);
+  curved_ = world.curved_track();
   for (const BodyId id : wheelsets_)
     for (const char* side : {".left", ".right"}) wheel_names_.push_back(world.bodies()[size_t(id.index)].name + side);
   const auto cars = world.bodies_with_role(BodyRole::CarBody);
@@ -68,6 +69,8 @@ TimeSeriesRecorder::TimeSeriesRecorder(const Scenario& scenario, const World& wo
     const std::string& n = world.bodies()[size_t(id.index)].name;
     for (const char* q : {"x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz", "ax", "ay", "az"})
       h += "," + n + "." + q;
+    if (curved_)
+      for (const char* q : {"station", "offset"}) h += "," + n + "." + q;
   }
   for (const BodyId id : world.bodies_with_role(BodyRole::Wheelset)) {
     const std::string& n = world.bodies()[size_t(id.index)].name;
@@ -104,12 +107,18 @@ void TimeSeriesRecorder::sample(const World& world) {
       put(v);
     for (int k = 0; k < 3; ++k) put(s.velocity[k]);
     for (int k = 0; k < 3; ++k) put(s.acceleration[k]);
+    if (curved_) {
+      const TrackPoint tp = world.track_point(s.position);
+      put(tp.station);
+      put(tp.offset);
+    }
   }
 
   const std::vector<BodyId>& ws = wheelsets_;
   for (size_t k = 0; k < ws.size(); ++k) {
     const std::string& name = world.bodies()[size_t(ws[k].index)].name;
-    maxima_.wheelset_lateral_displacement.offer(std::abs(world.state(ws[k]).position.y()), t, name);
+    const Vec3 p = world.state(ws[k]).position;
+    maxima_.wheelset_lateral_displacement.offer(std::abs(curved_ ? world.track_point(p).offset : p.y()), t, name);
     const WheelsetContact& c = world.wheel_contacts()[k];
     for (int side = 0; side < 2; ++side) {
       const WheelContact& w = c.wheel[size_t(side)];
@@ -149,24 +158,27 @@ void TimeSeriesRecorder::sample(const World& world) {
   const BodyState ref = world.state(reference_);
   const std::string& ref_name = world.bodies()[size_t(reference_.index)].name;
   // Lateral deviation: wheelsets, then the body's front, centre and rear.
+  // Lateral deviation (normal to the alignment on a curved track).
   std::vector<Deviation>& dev = maxima_.lateral_deviation;
-  for (size_t k = 0; k < ws.size(); ++k) dev[k].peak.offer(std::abs(world.state(ws[k]).position.y()), t, "");
+  auto offset = [&](const Vec3& p) { return curved_ ? world.track_point(p).offset : p.y(); };
+  for (size_t k = 0; k < ws.size(); ++k) dev[k].peak.offer(std::abs(offset(world.state(ws[k]).position)), t, "");
   for (size_t i = 0; i < car_points_.size(); ++i) {
     const BodyState car = world.state(car_points_[i].first);
     const Vec3 along = car.orientation * Vec3(car_points_[i].second, 0, 0);
     const size_t k = ws.size() + 3 * i;
-    dev[k].peak.offer(std::abs((car.position + along).y()), t, "");
-    dev[k + 1].peak.offer(std::abs(car.position.y()), t, "");
-    dev[k + 2].peak.offer(std::abs((car.position - along).y()), t, "");
+    dev[k].peak.offer(std::abs(offset(car.position + along)), t, "");
+    dev[k + 1].peak.offer(std::abs(offset(car.position)), t, "");
+    dev[k + 2].peak.offer(std::abs(offset(car.position - along)), t, "");
   }
   measure_clearance(world, t);
   // A wheel's outer face past a side barrier's inner face is over the barrier.
   const double reach = scenario_.vehicle.wheelset.back_to_back / 2 + kWheelWidth;
   for (const BodyId id : ws)
-    if (std::abs(world.state(id).position.y()) + reach > scenario_.track.side_barriers.offset)
+    if (std::abs(offset(world.state(id).position)) + reach > scenario_.track.side_barriers.offset)
       breach("side barrier: " + world.bodies()[size_t(id.index)].name + " went over it", t);
-  maxima_.body_vertical_acceleration.offer(std::abs(ref.acceleration.z()), t, ref_name);
-  maxima_.body_lateral_acceleration.offer(std::abs(ref.acceleration.y()), t, ref_name);
+  const Vec3 ref_a = curved_ ? Vec3(world.track_point(ref.position).axes.transpose() * ref.acceleration) : ref.acceleration;
+  maxima_.body_vertical_acceleration.offer(std::abs(ref_a.z()), t, ref_name);
+  maxima_.body_lateral_acceleration.offer(std::abs(ref_a.y()), t, ref_name);
   const double v = vehicle_speed(world);
   maxima_.final_speed = v;
   maxima_.min_speed = std::min(maxima_.min_speed, v);

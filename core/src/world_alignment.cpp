@@ -100,4 +100,13 @@ alignment::Frame World::Impl::track_frame_at(const Vec3& p, double& station) con
   return alignment.at(station);
 }
 
+TrackPoint World::track_point(const Vec3& p) const {
+  const Impl& w = *impl_;
+  if (!w.curved) return {p.x(), p.y(), p.z(), Mat3::Identity()};
+  const alignment::Station st = w.alignment.project(p);
+  return {st.s, st.offset, st.height, w.alignment.at(st.s).axes};
+}
+
+bool World::curved_track() const { return impl_->curved; }
+
 }  // namespace derail

@@ -1372,6 +1372,7 @@ TEST(ScenarioResolved, WagonResolvedTextIsFixed) {
       "  timeseries_rate: 1000 Hz\n"
       "track:\n"
       "  length: 100 m\n"
+      "  alignment: []\n"
       "  gauge: 1.435 m\n"
       "  friction: 0.3\n"
       "  rail:\n"

@@ -99,6 +99,7 @@ class TimeSeriesRecorder {
   std::vector<std::pair<BodyId, double>> car_points_;
   std::vector<BodyId> bodies_;
   std::vector<BodyId> wheelsets_;         // in wheel_contacts() order
+  bool curved_ = false;                   // the track has an alignment: offsets from it
   std::vector<std::string> wheel_names_;  // "wheelset_1.left", ... (two per wheelset)
   std::vector<std::string> walls_;  // DCP walls with a force column, in load_cells() order
   BodyId reference_;  // body whose acceleration is "the body's" (car body or lone frame)

@@ -53,6 +53,16 @@ struct SeatState {
   double force = 0;          // [N] vertical spring + damper force
 };
 
+// Where a world point lies along the track: its station, its lateral
+// offset and height in the track frame there, and that frame's axes
+// (tangent, left, up). On a straight track: x, y, z and the identity.
+struct TrackPoint {
+  double station = 0;   // [m]
+  double offset = 0;    // [m] > 0 left of the centre line
+  double height = 0;    // [m] above the rail-top plane
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+};
+
 // Secondary suspension of a car body on one bogie as it acted in the last
 // step (vehicles with `body.secondary`).
 struct SecondaryState {
@@ -160,6 +170,9 @@ class World {
   // frame [m]; zero: at the centre). A zero force removes it.
   void set_external_force(BodyId id, const Vec3& force, const Vec3& arm = Vec3::Zero());
   const std::vector<SeatState>& seats() const;
+  // `p` in track coordinates (docs/alignment.md); whether the track curves.
+  TrackPoint track_point(const Vec3& p) const;
+  bool curved_track() const;
   // Secondary suspensions, bogie by bogie (empty without).
   const std::vector<SecondaryState>& secondaries() const;
   // Couplers of a train, front to back (empty for a vehicle alone).

@@ -1,0 +1,79 @@
+// The world on a curved track (issue 17, docs/alignment.md): a straight
+// alignment gives the straight track's run, and the study's wagon curves
+// steadily at its balancing speed in a 400 m curve with 160 mm of cant.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "derail/world.hpp"
+#include "test_support.hpp"
+
+namespace derail {
+namespace {
+
+// A one-segment straight alignment runs the straight track's physics: the
+// track laid and the wheel-rail element run through the alignment's frames
+// instead of world coordinates (identity up to rounding).
+TEST(CurvedTrack, StraightAlignmentRunsAsTheStraightTrack) {
+  const Scenario plain = test::load("wagon-52kmh-straight.yaml", {parse_override("expect=null")});
+  const Scenario aligned = test::load("wagon-52kmh-straight.yaml",
+                                      {parse_override("expect=null"),
+                                       parse_override("track.alignment=[{type: straight, length: 100 m}]")});
+  World a(plain), b(aligned);
+  ASSERT_FALSE(a.curved_track());
+  ASSERT_TRUE(b.curved_track());
+  for (int i = 0; i < 2000; ++i) a.step(), b.step();  // 1 s
+  for (size_t i = 0; i < a.bodies().size(); ++i) {
+    const BodyState sa = a.state({int(i)}), sb = b.state({int(i)});
+    EXPECT_NEAR((sa.position - sb.position).norm(), 0, 1e-9) << a.bodies()[i].name;
+    EXPECT_NEAR((sa.velocity - sb.velocity).norm(), 0, 1e-9) << a.bodies()[i].name;
+  }
+  for (size_t k = 0; k < a.wheel_contacts().size(); ++k)
+    for (int side = 0; side < 2; ++side)
+      EXPECT_NEAR(a.wheel_contacts()[k].wheel[size_t(side)].vertical_force,
+                  b.wheel_contacts()[k].wheel[size_t(side)].vertical_force, 1e-6 * 20e3)
+          << k << " " << side;
+}
+
+// Steady curving at the balancing speed (must-hold 1 of issue 17, in part):
+// once in the curve the wheelsets hold steady offsets (no hunting), the
+// wheels carry the track-normal load m (g cos(phi) + v^2/R sin(phi)), and
+// the body turns at v / R.
+TEST(CurvedTrack, WagonCurvesSteadilyAtItsBalancingSpeed) {
+  const Scenario s = test::load("wagon-R400-curving.yaml");
+  World w(s);
+  const auto ws = w.bodies_with_role(BodyRole::Wheelset);
+  const BodyId body = w.bodies_with_role(BodyRole::CarBody).front();
+  std::vector<double> lo(ws.size(), INFINITY), hi(ws.size(), -INFINITY);
+  double load = 0, yaw_rate = 0, speed = 0;
+  int samples = 0;
+  while (w.time() < s.simulation.duration - 1e-9) {
+    w.step();
+    if (w.time() < 8.0) continue;
+    for (size_t k = 0; k < ws.size(); ++k) {
+      const double y = w.track_point(w.state(ws[k]).position).offset;
+      lo[k] = std::min(lo[k], y);
+      hi[k] = std::max(hi[k], y);
+    }
+    double q = 0;
+    for (const WheelsetContact& c : w.wheel_contacts())
+      for (const WheelContact& wc : c.wheel) q += wc.vertical_force;
+    load += q;
+    yaw_rate += w.state(body).angular_velocity.z();
+    speed += w.state(body).velocity.norm();
+    ++samples;
+  }
+  load /= samples, yaw_rate /= samples, speed /= samples;
+  for (size_t k = 0; k < ws.size(); ++k) {
+    EXPECT_LT(hi[k] - lo[k], 0.1e-3) << w.bodies()[size_t(ws[k].index)].name;
+    EXPECT_LT(hi[k], 0.0) << w.bodies()[size_t(ws[k].index)].name;  // towards the outer (right) rail
+  }
+  const double r = 400, phi = std::asin(0.16 / 1.5), g = s.simulation.gravity;
+  double mass = 0;
+  for (const BodyInfo& b : w.bodies()) mass += b.mass;
+  EXPECT_NEAR(load, mass * (g * std::cos(phi) + speed * speed / r * std::sin(phi)), 0.01 * mass * g);
+  EXPECT_NEAR(yaw_rate, speed / r, 0.01 * speed / r);
+}
+
+}  // namespace
+}  // namespace derail
