@@ -189,6 +189,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& o) {
   if (!in_csv) throw std::runtime_error("cannot write " + in_tmp.string());
   InstrumentRecorder instruments(sc, world, &in_csv);
   StabilityRecorder stability(sc, world);
+  CurvingRecorder curving(sc, world);
   // The pose log for the renderer, at the cameras' frame rate in whole steps.
   std::optional<TimedObserver> renderer;
   if (o.pose_observer != nullptr) renderer.emplace(o.pose_observer);
@@ -206,6 +207,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& o) {
   recorder.sample(world);
   instruments.observe(world);
   stability.observe(world);
+  curving.observe(world);
   poses.sample(world);
   r.status = "completed";
   try {
@@ -225,6 +227,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& o) {
       if (world.step_count() % every == 0) recorder.sample(world);
       instruments.observe(world);
       stability.observe(world);
+      curving.observe(world);
       if (world.step_count() % pose_every == 0) poses.sample(world);
       if ((world.step_count() & 255) == 0)
         progress.update(world.time(), std::chrono::duration<double>(
@@ -244,6 +247,7 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& o) {
   instruments.flush();
   r.maxima = recorder.maxima();
   r.stability = stability.result();
+  r.curving = curving.result();
   r.events = world.events();
   r.load_cells = world.load_cells();
   r.damage = world.damage();
@@ -282,6 +286,26 @@ std::string events_csv(const std::vector<Event>& events) {
     out += '\n';
   }
   return out;
+}
+
+// The "curving" block (docs/alignment.md), curved tracks only.
+void curving_json(JsonWriter& j, const CurvingResult& c) {
+  j.begin_object("curving");
+  j.value("nadal_limit", c.nadal_limit).value("nadal_flange_angle", kNadalFlangeAngle);
+  j.value("cant_deficiency_mean", c.cant_deficiency_mean).value("cant_deficiency_max", c.cant_deficiency_max);
+  j.value("cant_deficiency_max_station", c.cant_deficiency_station);
+  j.begin_object("wheelsets");
+  for (const WheelsetCurving& w : c.wheelsets)
+    j.begin_object(w.wheelset).value("sum_y_mean", w.sum_y_mean).value("sum_y_max", w.sum_y_max)
+        .value("offset_mean", w.offset_mean).end_object();
+  j.end_object();
+  j.begin_object("wheels");
+  for (const WheelCurving& w : c.wheels)
+    j.begin_object(w.wheel).value("y_mean", w.y_mean).value("q_mean", w.q_mean).value("y_max", w.y_max)
+        .value("yq_max", w.yq_max).value("yq_time", w.yq_time).value("unloading_max", w.unloading_max)
+        .value("static_load", w.static_load).end_object();
+  j.end_object();
+  j.end_object();
 }
 
 // The "running_stability" block (docs/stability.md).
@@ -419,6 +443,7 @@ std::string summary_json(const Scenario& sc, const RunResult& r) {
   j.end_array();
   if (!sc.instruments.empty()) instruments_json(j, sc, r);
   running_stability_json(j, r.stability);
+  if (r.curving.curved) curving_json(j, r.curving);
   j.begin_object("containment");
   j.value("contained", r.maxima.contained());
   j.begin_array("breaches");

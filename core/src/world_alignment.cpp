@@ -102,9 +102,10 @@ alignment::Frame World::Impl::track_frame_at(const Vec3& p, double& station) con
 
 TrackPoint World::track_point(const Vec3& p) const {
   const Impl& w = *impl_;
-  if (!w.curved) return {p.x(), p.y(), p.z(), Mat3::Identity()};
+  if (!w.curved) return {p.x(), p.y(), p.z(), Mat3::Identity(), 0.0, 0.0};
   const alignment::Station st = w.alignment.project(p);
-  return {st.s, st.offset, st.height, w.alignment.at(st.s).axes};
+  const alignment::Frame f = w.alignment.at(st.s);
+  return {st.s, st.offset, st.height, f.axes, f.curvature, f.cant};
 }
 
 bool World::curved_track() const { return impl_->curved; }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "derail/curving.hpp"
 #include "derail/world.hpp"
 #include "test_support.hpp"
 
@@ -73,6 +74,40 @@ TEST(CurvedTrack, WagonCurvesSteadilyAtItsBalancingSpeed) {
   for (const BodyInfo& b : w.bodies()) mass += b.mass;
   EXPECT_NEAR(load, mass * (g * std::cos(phi) + speed * speed / r * std::sin(phi)), 0.01 * mass * g);
   EXPECT_NEAR(yaw_rate, speed / r, 0.01 * speed / r);
+}
+
+// At +50 % cant deficiency (1.5 x the cant the speed needs: 90.2 km/h) the
+// curving outputs give the deficiency, 80 mm, and the track's guiding
+// forces, summed over the wheelsets, carry the vehicle's unbalanced
+// lateral acceleration in the track plane: sum Y = m (v^2/R cos(phi) -
+// g sin(phi)).
+TEST(CurvedTrack, CantDeficiencyIsCarriedByTheGuidingForces) {
+  const Scenario s = test::load("wagon-R400-curving.yaml", {parse_override("vehicle.speed=90.21 km/h"),
+                                                          parse_override("expect=null")});
+  World w(s);
+  CurvingRecorder rec(s, w);
+  while (w.time() < s.simulation.duration - 1e-9) {
+    w.step();
+    rec.observe(w);
+  }
+  const CurvingResult c = rec.result();
+  ASSERT_TRUE(c.curved);
+  const double v = 90.21 / 3.6, r = 400, phi = std::asin(0.16 / 1.5), g = s.simulation.gravity;
+  EXPECT_NEAR(c.cant_deficiency_mean, 1.5 * v * v / (g * r) - 0.16, 1e-3);
+  EXPECT_NEAR(c.cant_deficiency_mean, 0.08, 1e-3);
+  double mass = 0, sum_y = 0;
+  for (const BodyInfo& b : w.bodies()) mass += b.mass;
+  for (const WheelsetCurving& ws : c.wheelsets) sum_y += ws.sum_y_mean;
+  const double hand = mass * (v * v / r * std::cos(phi) - g * std::sin(phi));
+  EXPECT_NEAR(sum_y, hand, 0.02 * hand);
+  // Every wheel carries its share: Q0 from its bogie, the inner (left)
+  // wheels unloaded, the outer loaded.
+  ASSERT_EQ(c.wheels.size(), 8u);
+  for (size_t i = 0; i < c.wheels.size(); i += 2) {
+    EXPECT_LT(c.wheels[i].q_mean, c.wheels[i].static_load) << c.wheels[i].wheel;
+    EXPECT_GT(c.wheels[i + 1].q_mean, c.wheels[i + 1].static_load) << c.wheels[i + 1].wheel;
+  }
+  EXPECT_NEAR(c.nadal_limit, (std::tan(kNadalFlangeAngle) - 0.3) / (1 + 0.3 * std::tan(kNadalFlangeAngle)), 1e-12);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "derail/curving.hpp"
 #include "derail/instruments.hpp"
 #include "derail/pose_log.hpp"
 #include "derail/record.hpp"
@@ -47,6 +48,7 @@ struct RunResult {
   double static_wheel_load = 0;  // [N]
   RunMaxima maxima;
   RunningStability stability;      // summary.json running_stability
+  CurvingResult curving;           // summary.json curving (curved tracks)
   std::vector<Event> events;       // as in events.csv
   std::vector<LoadCell> load_cells;
   std::vector<Damage> damage;      // struck objects (impact law crushing)

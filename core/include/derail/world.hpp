@@ -61,6 +61,8 @@ struct TrackPoint {
   double offset = 0;    // [m] > 0 left of the centre line
   double height = 0;    // [m] above the rail-top plane
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  double curvature = 0; // [1/m] of the centre line there, > 0 turning left
+  double cant = 0;      // [m] of the outer rail there
 };
 
 // Secondary suspension of a car body on one bogie as it acted in the last
