@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "derail/curving.hpp"
+#include "derail/sweep.hpp"
 #include "derail/world.hpp"
 #include "test_support.hpp"
 
@@ -108,6 +109,33 @@ TEST(CurvedTrack, CantDeficiencyIsCarriedByTheGuidingForces) {
     EXPECT_GT(c.wheels[i + 1].q_mean, c.wheels[i + 1].static_load) << c.wheels[i + 1].wheel;
   }
   EXPECT_NEAR(c.nadal_limit, (std::tan(kNadalFlangeAngle) - 0.3) / (1 + 0.3 * std::tan(kNadalFlangeAngle)), 1e-12);
+}
+
+// Over-speed (issue 17, must-hold 3 in part): on a 300 m curve with
+// 160 mm of cant the wagon, with no device, stays on at 170 km/h and
+// leaves its rails at 230 km/h (the rigid-vehicle overturning speed is
+// 219 km/h); the shipped sweep maps it over radius and speed.
+TEST(CurvedTrack, WagonLeavesATightCurveAtOverSpeed) {
+  auto derails = [](const char* speed) {
+    const Scenario s = test::load("wagon-R400-curving.yaml", {parse_override("expect=null"),
+                                                            parse_override("simulation.duration=4 s"),
+                                                            parse_override("track.alignment[2].radius=300 m"),
+                                                            parse_override(std::string("vehicle.speed=") + speed)});
+    World w(s);
+    while (w.time() < s.simulation.duration - 1e-9) w.step();
+    for (const Event& e : w.events())
+      if (e.type == "derailment") return true;
+    return false;
+  };
+  EXPECT_FALSE(derails("170 km/h"));
+  EXPECT_TRUE(derails("230 km/h"));
+}
+
+TEST(CurvedTrack, ShippedOverSpeedSweepPrepares) {
+  const PreparedSweep p =
+      prepare_sweep(load_sweep(std::string(DERAIL_SOURCE_DIR) + "/scenarios/sweeps/wagon-curve-overspeed.yaml"));
+  ASSERT_EQ(p.plan.cases.size(), 24u);
+  EXPECT_EQ(p.plan.parameters, (std::vector<std::string>{"track.alignment[2].radius", "vehicle.speed"}));
 }
 
 }  // namespace
