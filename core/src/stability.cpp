@@ -85,16 +85,24 @@ StabilityRecorder::StabilityRecorder(const Scenario& scenario, const World& worl
   sum_y_.resize(wheelsets_.size());
   y_.resize(wheelsets_.size());
   frame_ay_.resize(frames_.size());
-  if (!wheelsets_.empty()) x0_ = world.state(wheelsets_.front()).position.x();
+  if (!wheelsets_.empty()) {
+    const Vec3 p = world.state(wheelsets_.front()).position;
+    x0_ = world.curved_track() ? world.track_point(p).station : p.x();
+  }
 }
 
 void StabilityRecorder::observe(const World& world) {
+  // Along the track: on a curve the stations and offsets of the alignment.
+  const bool curved = world.curved_track();
+  auto along = [&](const Vec3& p) { return curved ? world.track_point(p).station : p.x(); };
+  auto offset = [&](const Vec3& p) { return curved ? world.track_point(p).offset : p.y(); };
   time_.push_back(world.time());
-  distance_.push_back(wheelsets_.empty() ? 0.0 : world.state(wheelsets_.front()).position.x() - x0_);
-  speed_.push_back(wheelsets_.empty() ? 0.0 : world.state(wheelsets_.front()).velocity.x());
+  distance_.push_back(wheelsets_.empty() ? 0.0 : along(world.state(wheelsets_.front()).position) - x0_);
+  const Vec3 v = wheelsets_.empty() ? Vec3::Zero() : world.state(wheelsets_.front()).velocity;
+  speed_.push_back(curved ? v.norm() : v.x());
   for (size_t k = 0; k < wheelsets_.size(); ++k) {
     sum_y_[k].push_back(world.wheel_contacts()[k].force.y());
-    y_[k].push_back(world.state(wheelsets_[k]).position.y());
+    y_[k].push_back(offset(world.state(wheelsets_[k]).position));
   }
   for (size_t k = 0; k < frames_.size(); ++k) frame_ay_[k].push_back(world.state(frames_[k]).acceleration.y());
 }
