@@ -103,7 +103,13 @@ alignment::Frame World::Impl::track_frame_at(const Vec3& p, double& station) con
 TrackPoint World::track_point(const Vec3& p) const {
   const Impl& w = *impl_;
   if (!w.curved) return {p.x(), p.y(), p.z(), Mat3::Identity(), 0.0, 0.0};
-  const alignment::Station st = w.alignment.project(p);
+  // Start from the station of the nearest wheelset (found this step), not
+  // from a search of the whole line: the recorders ask this every step.
+  double hint = -1, nearest = 20.0;  // [m] farther than this: search
+  for (size_t k = 0; k < w.wheelset_station.size(); ++k)
+    if (w.wheelset_station[k] >= 0)
+      if (const double d = (w.wheelset_frame[k].origin - p).norm(); d < nearest) nearest = d, hint = w.wheelset_station[k];
+  const alignment::Station st = w.alignment.project(p, hint);
   const alignment::Frame f = w.alignment.at(st.s);
   return {st.s, st.offset, st.height, f.axes, f.curvature, f.cant};
 }
