@@ -200,29 +200,41 @@ void TimeSeriesRecorder::breach(const std::string& what, double t) {
 void TimeSeriesRecorder::measure_clearance(const World& world, double t) {
   const WheelsetSpec& spec = scenario_.vehicle.wheelset;
   const std::vector<BodyId>& ws = wheelsets_;
+  if (faces_.empty()) return;
+  // Each wheelset's centre and axle in track coordinates (station, offset,
+  // height: the world's on a straight track).
+  std::vector<std::pair<Vec3, Vec3>>& at = wheelset_track_;
+  at.resize(ws.size());
+  for (size_t k = 0; k < ws.size(); ++k) {
+    const BodyState s = world.state(ws[k]);
+    at[k] = {s.position, s.orientation * Vec3::UnitY()};
+    if (!curved_) continue;
+    const TrackPoint p = world.track_point(s.position);
+    at[k] = {Vec3(p.station, p.offset, p.height), p.axes.transpose() * at[k].second};
+  }
   for (size_t w = 0; w < faces_.size(); ++w) {
     WallClearance& c = maxima_.dcp_clearance[w];
     for (const Face& f : faces_[w]) {
       const int side = f.side;
-      for (const BodyId id : ws) {
-        const BodyState s = world.state(id);
-        if (s.position.x() < f.x0 || s.position.x() > f.x1) continue;
-        const Vec3 axle = s.orientation * Vec3::UnitY();
+      for (size_t k = 0; k < ws.size(); ++k) {
+        const BodyId id = ws[k];
+        const auto& [position, axle] = at[k];
+        if (position.x() < f.x0 || position.x() > f.x1) continue;
         // The wheel on `side` spans its flange back to its outer face; the
         // axle end is where the axle box's outer face is.
         const double wheel_sign = side == 0 ? 1.0 : -1.0;
         double lo, hi;
         if (f.axle) {
-          lo = hi = s.position.y() + axle.y() * wheel_sign * (spec.axle_box_spacing / 2 + kAxleOverhang);
+          lo = hi = position.y() + axle.y() * wheel_sign * (spec.axle_box_spacing / 2 + kAxleOverhang);
         } else {
-          const double a = s.position.y() + axle.y() * wheel_sign * spec.back_to_back / 2;
-          const double b = s.position.y() + axle.y() * wheel_sign * (spec.back_to_back / 2 + kWheelWidth);
+          const double a = position.y() + axle.y() * wheel_sign * spec.back_to_back / 2;
+          const double b = position.y() + axle.y() * wheel_sign * (spec.back_to_back / 2 + kWheelWidth);
           lo = std::min(a, b), hi = std::max(a, b);
         }
         // Type 1: the left wheel's inner face must stay left of the wall's
         // left face (+y side); an outside wall on the left: the left
         // wheel's outer face must stay right of it (-y side).
-        const double face = f.y - f.facing * f.wall->face_setback(s.position.x());
+        const double face = f.y - f.facing * f.wall->face_setback(position.x());
         const double gap = f.facing > 0 ? lo - face : face - hi;
         // Past the wall's middle the part is on top of it, no longer guided
         // by the face; past its far face it has crossed it.

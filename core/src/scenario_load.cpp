@@ -689,6 +689,7 @@ template <class A>
 void serialize(A& a, CameraSpec& x) {
   a.string("name", x.name, kRequired);
   a.string("follow", x.follow);
+  a.string("coordinates", x.coordinates);
   a.mapping("position", x.position);
   a.mapping("look_at", x.look_at);
   a.quantity("field_of_view", x.field_of_view, dim::angle);
@@ -1560,7 +1561,7 @@ void validate_expect(const Scenario& s, const Validator& v) {
 
 // A scenario on an alignment (docs/alignment.md): every transition at
 // least as long as the vehicle (its cant would twist the vehicle between
-// two segments at once), and only what follows the alignment so far.
+// two segments at once), and no derailment device (not laid on one yet).
 void validate_curved(const Scenario& s, const Validator& v, double vehicle_length) {
   const TrackSpec& tr = s.track;
   // A train's: its longest car, from its first to its last wheelset.
@@ -1578,8 +1579,6 @@ void validate_curved(const Scenario& s, const Validator& v, double vehicle_lengt
   }
   if (s.derailment_device)
     v.fail_at("derailment_device", "is not laid on an alignment yet (expected a straight track: no track.alignment)");
-  if (!s.containment.empty())
-    v.fail_at("containment", "DCP walls do not follow an alignment yet (expected a straight track: no track.alignment)");
 }
 
 // A damper at key path `p`; `yaw`: a pair that needs its spacing.
@@ -2242,6 +2241,35 @@ void complete_alignment(Scenario& s, const Validator& v) {
   tr.length = total;
 }
 
+// Cameras placed by station (coordinates: track) become world points:
+// the resolved scenario gives the eye and target the renderer uses.
+void complete_cameras(Scenario& s, const Validator& v) {
+  for (std::size_t i = 0; i < s.cameras.size(); ++i) {
+    CameraSpec& c = s.cameras[i];
+    const std::string p = item_path("cameras", i);
+    if (c.coordinates == "world") continue;
+    if (c.coordinates != "track") {
+      v.fail_at(p + ".coordinates", "'" + c.coordinates + "' is not a coordinate system (expected world or track)");
+      continue;
+    }
+    if (!c.follow.empty()) {
+      v.fail_at(p + ".coordinates", "track coordinates place a fixed camera (expected world with follow: "
+                                    "the points are offsets from the body)");
+      continue;
+    }
+    // A straight track's frame is the world's.
+    const alignment::Alignment line = s.track.alignment.empty()
+                                          ? alignment::Alignment::straight(std::max(s.track.length, 1.0))
+                                          : alignment::Alignment(alignment::segments_of(s.track.alignment));
+    for (PointSpec* q : {&c.position, &c.look_at}) {
+      const alignment::Frame f = line.at(q->x);
+      const Eigen::Vector3d w = f.origin + f.axes * Eigen::Vector3d(0, q->y, q->z);
+      *q = {w.x(), w.y(), w.z()};
+    }
+    c.coordinates = "world";
+  }
+}
+
 // Fills what the loader derives: filter names, the CFC order. Runs before
 // validate() so that the resolved scenario names every filter.
 void complete_filters(Scenario& s, const Validator& v) {
@@ -2384,6 +2412,7 @@ Scenario compile(const std::string& text, const std::string& display_name,
   s.source_path = source_path;
   complete_filters(s, Validator(ctx));
   complete_alignment(s, Validator(ctx));
+  complete_cameras(s, Validator(ctx));
   validate(s, ctx);
   check_profiles(s, Validator(ctx));
   check_limits(s, Validator(ctx), limits);

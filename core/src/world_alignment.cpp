@@ -100,6 +100,10 @@ alignment::Frame World::Impl::track_frame_at(const Vec3& p, double& station) con
   return alignment.at(station);
 }
 
+double World::Impl::station_of(const Vec3& p, double hint) const {
+  return curved ? alignment.project(p, hint).s : p.x();
+}
+
 TrackPoint World::track_point(const Vec3& p) const {
   const Impl& w = *impl_;
   if (!w.curved) return {p.x(), p.y(), p.z(), Mat3::Identity(), 0.0, 0.0};

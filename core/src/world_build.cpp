@@ -300,9 +300,14 @@ std::pair<int, int> World::Impl::add_track_run(const std::string& name, const st
   const double len = (x1 - x0) / n;
   int first = -1, last = -1;
   for (int i = 0; i < n; ++i) {
+    // Off the centre line of a curve a piece spans its stations' arc there,
+    // (1 - kappa y) times theirs: the pieces meet on their own centre line
+    // instead of leaving a gap (outside the curve) or overlapping (inside).
+    const double station = x0 + (i + 0.5) * len;
+    const double arc = curved ? 1 - alignment.at(station).curvature * centre_yz.x() : 1.0;
     last = add_track_box(n == 1 ? name : name + "." + std::to_string(i), category,
-                         {len / 2, half_yz.x(), half_yz.y()},
-                         {x0 + (i + 0.5) * len, centre_yz.x(), centre_yz.y()}, grp, kind, index);
+                         {arc * len / 2, half_yz.x(), half_yz.y()},
+                         {station, centre_yz.x(), centre_yz.y()}, grp, kind, index);
     mark_joined_ends(*track_objects[size_t(last)], i > 0, i < n - 1);
     if (first < 0) first = last;
   }
@@ -531,9 +536,15 @@ void World::Impl::build_containment() {
       // The load cells as blocks on their anchorages: each box belongs to
       // the cell its centre lies in (a flare is one cell).
       w.segments.assign(cells, Segment{});
+      if (curved)  // each cell moves across the track at its middle
+        for (size_t cell = 0; cell < cells; ++cell) {
+          const alignment::Frame f = alignment.at(w.cell_middle(int(cell)));
+          w.segments[cell].along = f.axes.col(0);
+          w.segments[cell].across = f.axes.col(1);
+        }
       for (int obj : objects) {
         btCollisionObject& o = *track_objects[size_t(obj)];
-        const double cx = o.getWorldTransform().getOrigin().x();
+        const double cx = station_of(to_eigen(o.getWorldTransform().getOrigin()), -1);
         const int cell = std::clamp(int(std::upper_bound(w.cell_x.begin(), w.cell_x.end(), cx) - w.cell_x.begin()) - 1,
                                     0, int(cells) - 1);
         static_cast<ImpactTarget*>(o.getUserPointer())->cell = cell;

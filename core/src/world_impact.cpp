@@ -96,7 +96,7 @@ void World::Impl::describe_contact_parts(int body, const std::vector<ScenePart>&
 void World::Impl::apply_impacts() {
   impact_records.clear();
   for (Wall& w : walls)
-    for (Segment& seg : w.segments) seg.contact_force_y = 0;
+    for (Segment& seg : w.segments) seg.contact_force = 0;
 
   // Gather: one contact per child shape of a part and per face of the
   // target it presses (points whose normals lie within ~25 degrees of the
@@ -247,7 +247,7 @@ void World::Impl::apply_impacts() {
     const btRigidBody* loose = target.kind == ObjectKind::sleeper ? btRigidBody::upcast(target_obj) : nullptr;
     Segment* seg = target.cell >= 0 ? &walls[size_t(target.index)].segments[size_t(target.cell)] : nullptr;
     if (loose) inv_m += inverse_mass_along(*loose, point - to_eigen(loose->getCenterOfMassPosition()), normal);
-    if (seg) inv_m += normal.y() * normal.y() / seg->mass;
+    if (seg) inv_m += normal.dot(seg->across) * normal.dot(seg->across) / seg->mass;
     const double k = impact::elastic_stiffness(
         impact::effective_modulus(steel.youngs_modulus, steel.poisson_ratio, tm.youngs_modulus, tm.poisson_ratio),
         cs.width);
@@ -256,7 +256,7 @@ void World::Impl::apply_impacts() {
     Vec3 v_rel = ps.velocity + ps.angular_velocity.cross(arm);
     if (loose)
       v_rel -= to_eigen(loose->getVelocityInLocalPoint(to_bt(point) - loose->getCenterOfMassPosition()));
-    if (seg) v_rel.y() -= seg->v;
+    if (seg) v_rel -= seg->v * seg->across;
     // The other forces' share in the approach (the segments' are slow).
     Vec3 a_rel = applied_acceleration(part, arm);
     if (loose) a_rel -= applied_acceleration(*loose, point - to_eigen(loose->getCenterOfMassPosition()));
@@ -338,13 +338,13 @@ void World::Impl::apply_impacts() {
       const Vec3 dir = vt / speed;
       double inv_t = inverse_mass_along(part, arm, dir);
       if (loose) inv_t += inverse_mass_along(*loose, point - to_eigen(loose->getCenterOfMassPosition()), dir);
-      if (seg) inv_t += dir.y() * dir.y() / seg->mass;
+      if (seg) inv_t += dir.dot(seg->across) * dir.dot(seg->across) / seg->mass;
       force -= std::min(tm.friction * fn, speed / (inv_t * dt * per_body[gi])) * dir;
     }
     part.applyForce(to_bt(force), to_bt(arm));
     if (loose)
       const_cast<btRigidBody*>(loose)->applyForce(to_bt(-force), to_bt(point) - loose->getCenterOfMassPosition());
-    if (seg) seg->contact_force_y -= force.y();
+    if (seg) seg->contact_force -= force.dot(seg->across);
     impact_records.push_back({body, &target, -force, point, fn});
   }
   std::erase_if(contact_states, [this](const auto& kv) { return steps - kv.second.last_step > kForgetSteps; });
@@ -361,7 +361,7 @@ void World::Impl::move_segments() {
   for (Wall& w : walls) {
     const size_t n = w.segments.size();
     bool moving = false;
-    for (const Segment& s : w.segments) moving = moving || s.contact_force_y != 0 || s.u != 0 || s.v != 0;
+    for (const Segment& s : w.segments) moving = moving || s.contact_force != 0 || s.u != 0 || s.v != 0;
     if (!moving) {
       for (Segment& s : w.segments) s.anchor_force = 0;
       continue;
@@ -376,7 +376,7 @@ void World::Impl::move_segments() {
         events.push_back({t, "dcp_anchor_yield", w.name,
                           "segment " + std::to_string(c) + " anchorage past its strength", seg.law.strength});
       diag[c] = seg.mass / dt;
-      rhs[c] = seg.mass / dt * seg.v + seg.contact_force_y - anchorage;
+      rhs[c] = seg.mass / dt * seg.v + seg.contact_force - anchorage;
     }
     for (size_t c = 0; c + 1 < n; ++c) {
       const double k = w.segments[c].joint_stiffness;
@@ -399,7 +399,7 @@ void World::Impl::move_segments() {
       for (size_t o = 0; o < seg.objects.size(); ++o) {
         btCollisionObject* obj = track_objects[size_t(seg.objects[o])].get();
         btTransform tr = seg.laid[o];
-        tr.setOrigin(tr.getOrigin() + btVector3(0, seg.u, 0));
+        tr.setOrigin(tr.getOrigin() + to_bt(seg.u * seg.across));
         obj->setWorldTransform(tr);
         if (obj->getBroadphaseHandle()) dynamics->updateSingleAabb(obj);
       }
@@ -490,7 +490,8 @@ std::string World::Impl::part_name(const ImpactRecord& r, int* wheel_key) const 
   if (info.role != BodyRole::Wheelset) return info.name;
   // Which wheel: the side of the wheelset's centre the contact lies on.
   const int k = rigid[size_t(r.body)]->getUserIndex2();
-  const int side = r.point.y() > states[size_t(r.body)].position.y() ? 0 : 1;
+  const BodyState& s = states[size_t(r.body)];
+  const int side = (r.point - s.position).dot(s.orientation * Vec3::UnitY()) > 0 ? 0 : 1;
   *wheel_key = 2 * k + side;
   return info.name + (side == 0 ? ".left" : ".right");
 }
@@ -570,9 +571,11 @@ void World::Impl::process_contacts() {
       if (wheel_key >= 0) note_sleeper_strike(t, wheel_key, si, who, strikes_now);
       continue;
     }
-    const Vec3 n_abs = r.force.cwiseAbs();
-    note_wall_contact(t, walls[size_t(target.index)], target.cell, who, n_abs.y(), n_abs.x(),
-                      n_abs.x() > n_abs.y() && n_abs.x() > n_abs.z(), r.point.x());
+    Wall& w = walls[size_t(target.index)];
+    const Segment& seg = w.segments[size_t(target.cell)];
+    const Vec3 n_abs = seg.in_track(r.force).cwiseAbs();
+    note_wall_contact(t, w, target.cell, who, n_abs.y(), n_abs.x(), n_abs.x() > n_abs.y() && n_abs.x() > n_abs.z(),
+                      station_of(r.point, w.cell_middle(target.cell)));
   }
   strikes_active = std::move(strikes_now);
   // A held sleeper breaks out of the slab when the horizontal force on it

@@ -144,10 +144,15 @@ struct Segment {
   double mass = 0;                  // [kg]
   impact::AnchorageLaw law;
   impact::AnchorageState state;
-  double u = 0, v = 0;              // lateral displacement [m] and velocity [m/s]
-  double contact_force_y = 0;       // on the segment this step [N]
+  // Across and along the track at the cell's middle (world; on a straight
+  // track y and x): the anchorage acts across.
+  Vec3 across = Vec3::UnitY(), along = Vec3::UnitX();
+  double u = 0, v = 0;              // displacement [m] and velocity [m/s] across
+  double contact_force = 0;         // on the segment this step, across [N]
   double anchor_force = 0;          // in the anchorage this step [N], restoring
   double joint_stiffness = 0;       // [N/m] to the next segment of the wall (0: the last)
+  // Vector w (world) along the track, across it and up its wall.
+  Vec3 in_track(const Vec3& w) const { return {w.dot(along), w.dot(across), w.dot(along.cross(across))}; }
 };
 
 // A DCP wall and its load cells.
@@ -155,6 +160,7 @@ struct Wall {
   int spec = 0;                // index into scenario.containment
   std::string name;            // "dcp_1", "dcp_2.left"
   std::vector<double> cell_x;  // load cell boundaries, start ... end (a flare is one cell)
+  double cell_middle(int cell) const { return (cell_x[size_t(cell)] + cell_x[size_t(cell) + 1]) / 2; }
   std::vector<Segment> segments;        // one per load cell
   std::vector<double> anchor_peak;      // [N] largest |anchorage force| per cell: the design load
   std::vector<double> anchor_peak_time;
@@ -434,6 +440,9 @@ struct World::Impl {
   // (`station`: the hint in, the station out).
   void place_on_alignment();
   alignment::Frame track_frame_at(const Vec3& p, double& station) const;
+  // The station of world point p (its x on a straight track), searched from
+  // `hint`, a station near it.
+  double station_of(const Vec3& p, double hint) const;
   // Wheelset k's state in the track frame at its station (the world's on a
   // straight track).
   BodyState wheelset_in_track(size_t k) const;

@@ -569,8 +569,9 @@ void World::Impl::process_solver_contacts() {
     int wheel_key = -1;
     if (kind(part) == ObjectKind::wheelset) {
       const int k = part->getUserIndex2();
-      const double wy = to_eigen(part->getWorldTransform().getOrigin()).y();
-      const int side = point.y() > wy ? 0 : 1;
+      const btTransform& tr = part->getWorldTransform();
+      const Vec3 axle = to_eigen(tr.getBasis().getColumn(1));
+      const int side = (point - to_eigen(tr.getOrigin())).dot(axle) > 0 ? 0 : 1;
       wheel_key = 2 * k + side;
       who = infos[size_t(wheelsets[size_t(k)].index)].name + (side == 0 ? ".left" : ".right");
     } else {
@@ -590,14 +591,16 @@ void World::Impl::process_solver_contacts() {
         break_sleeper(si, s.strike_impulse);
     } else {
       Wall& w = walls[size_t(track->getUserIndex2())];
-      const double fy = std::abs(impulse.y()) / dt;
-      const int cell = std::clamp(int(std::upper_bound(w.cell_x.begin(), w.cell_x.end(), point.x()) -
+      const double station = station_of(point, w.cell_middle(static_cast<const ImpactTarget*>(track->getUserPointer())->cell));
+      const int cell = std::clamp(int(std::upper_bound(w.cell_x.begin(), w.cell_x.end(), station) -
                                       w.cell_x.begin()) - 1,
                                   0, int(w.segment_force.size()) - 1);
+      const Segment& seg = w.segments[size_t(cell)];
       // Pushed more along the track than across it or down: head-on.
-      const Vec3 n_abs = normal_impulse.cwiseAbs();
-      note_wall_contact(t, w, cell, who, fy, std::abs(impulse.x()) / dt, n_abs.x() > n_abs.y() && n_abs.x() > n_abs.z(),
-                        point.x());
+      const Vec3 n_abs = seg.in_track(normal_impulse).cwiseAbs();
+      const Vec3 j = seg.in_track(impulse);
+      note_wall_contact(t, w, cell, who, std::abs(j.y()) / dt, std::abs(j.x()) / dt,
+                        n_abs.x() > n_abs.y() && n_abs.x() > n_abs.z(), station);
     }
   }
   // A strike ends when the wheel leaves the sleeper; its impulse is kept

@@ -113,7 +113,7 @@ TEST(Cameras, ResolvedRoundTrip) {
   const Scenario first = Load(kSide + "  - {name: b, follow: bogie_1, position: {x: 1 m, y: 2 m, z: 3 m}, "
                                       "look_at: {x: 0 m, y: 0 m, z: 0 m}, end: 0.25 s}\n");
   const std::string y = resolved_scenario_yaml(first);
-  EXPECT_NE(y.find("cameras:\n  - name: \"side\"\n    follow: \"\"\n    position:\n      x: 10 m\n"),
+  EXPECT_NE(y.find("cameras:\n  - name: \"side\"\n    follow: \"\"\n    coordinates: \"world\"\n    position:\n      x: 10 m\n"),
             std::string::npos)
       << y;
   EXPECT_NE(y.find("    field_of_view: 0.6981317007977318 rad\n"), std::string::npos) << y;
@@ -174,7 +174,7 @@ TEST(CameraErrors, EachWithItsPlace) {
             "that is not vertical: z is up in the image)");
   EXPECT_EQ(Error("  - {name: c, position: {x: 1 m, y: -8 m, z: 3 m}, look_at: {x: 1 m, y: 0 m, z: 0 m}, "
                   "zoom: 2}\n"),
-            "cams.yaml:22:87: cameras[0].zoom: unknown key (expected one of: name, follow, position, "
+            "cams.yaml:22:87: cameras[0].zoom: unknown key (expected one of: name, follow, coordinates, position, "
             "look_at, field_of_view, width, height, frame_rate, start, end)");
 }
 

@@ -138,5 +138,75 @@ TEST(CurvedTrack, ShippedOverSpeedSweepPrepares) {
   EXPECT_EQ(p.plan.parameters, (std::vector<std::string>{"track.alignment[2].radius", "vehicle.speed"}));
 }
 
+// DCP walls follow the alignment (issue 17): every box of the outer Type 3
+// wall lies along the curve at its offset, within the chords' 0.5 mm.
+TEST(CurvedTrack, DcpWallsAreLaidAlongTheCurve) {
+  const Scenario s = test::load("wagon-R400-overspeed-dcp3.yaml", {parse_override("expect=null")});
+  const World w(s);
+  const ContainmentSpec& c = s.containment[0];
+  int boxes = 0;
+  for (const SceneObject& o : w.scene().objects) {
+    if (o.name.rfind("dcp_1.right", 0) != 0) continue;
+    const TrackPoint p = w.track_point(o.pose.position);
+    EXPECT_NEAR(p.offset, -(c.offset + c.width / 2), 5e-4) << o.name;
+    EXPECT_GE(p.station, c.start - 1e-6);
+    EXPECT_LE(p.station, c.end + 1e-6);
+    // Turned with the track: its length along the tangent there.
+    const Vec3 along = o.pose.orientation * Vec3::UnitX();
+    EXPECT_GT(along.dot(p.axes.col(0)), 1 - 1e-6) << o.name;
+    ++boxes;
+  }
+  EXPECT_GE(boxes, int((c.end - c.start) / c.load_cell_length));
+}
+
+// Must-hold 4: the wagon derailing by over-speed in the 400 m curve onto
+// each DCP type runs through with every state finite and no mechanical
+// energy gained above 1 % in any 1 ms sample; the walls it strikes carry
+// an anchorage load (the design load) on the side it left by: outwards,
+// to the right of a left-hand curve.
+TEST(CurvedTrack, OverSpeedDerailmentsOntoDcpsStayBounded) {
+  for (const char* file : {"wagon-R400-overspeed-dcp1.yaml", "wagon-R400-overspeed-dcp3.yaml"}) {
+    SCOPED_TRACE(file);
+    const Scenario s = test::load(file);
+    World w(s);
+    test::expect_bounded_derailment(w, s.simulation.duration);
+    double left = 0, right = 0;
+    for (const LoadCell& cell : w.load_cells()) {
+      EXPECT_GE(cell.x0, s.containment[0].start - 1e-9);
+      (cell.wall == "dcp_1.left" ? left : right) = std::max(cell.wall == "dcp_1.left" ? left : right, cell.peak);
+    }
+    EXPECT_GT(right, 10e3);  // [N]
+    if (s.containment[0].type == 3) {
+      EXPECT_LT(left, right);
+    }
+  }
+}
+
+// A camera placed by station and offset (coordinates: track) is resolved
+// at load to the world point of the track frame there.
+TEST(CurvedTrack, CamerasPlacedByStationFollowTheCurve) {
+  const Scenario s = test::load("wagon-R400-overspeed-dcp1.yaml", {parse_override("expect=null")});
+  ASSERT_FALSE(s.cameras.empty());
+  const CameraSpec& c = s.cameras[0];
+  EXPECT_EQ(c.coordinates, "world");
+  const World w(s);
+  const TrackPoint eye = w.track_point(Vec3(c.position.x, c.position.y, c.position.z));
+  const TrackPoint target = w.track_point(Vec3(c.look_at.x, c.look_at.y, c.look_at.z));
+  EXPECT_NEAR(eye.station, 245, 1e-6);
+  EXPECT_NEAR(eye.offset, -12, 1e-6);
+  EXPECT_NEAR(eye.height, 7, 1e-6);
+  EXPECT_NEAR(target.station, 245, 1e-6);
+  EXPECT_NEAR(target.offset, 0, 1e-6);
+  // Far into the curve: the world point is not (station, offset).
+  EXPECT_GT(std::abs(c.position.y + 12), 1.0);
+  // On a straight track the track frame is the world's.
+  const Scenario straight = test::load("wagon-52kmh-dcp1.yaml", {parse_override("expect=null"),
+                                                                parse_override("cameras[0].coordinates=track")});
+  const Scenario world = test::load("wagon-52kmh-dcp1.yaml", {parse_override("expect=null")});
+  EXPECT_EQ(straight.cameras[0].position.x, world.cameras[0].position.x);
+  EXPECT_EQ(straight.cameras[0].position.y, world.cameras[0].position.y);
+  EXPECT_EQ(straight.cameras[0].look_at.z, world.cameras[0].look_at.z);
+}
+
 }  // namespace
 }  // namespace derail

@@ -236,14 +236,10 @@ TEST(Secondary, DerailmentsAt300KmhStayBounded) {
   for (const char* file : {"ktx-like-300kmh-dcp1.yaml", "ktx-like-300kmh-dcp2.yaml", "ktx-like-300kmh-dcp3.yaml"}) {
     const Scenario s = test::load(file);
     World w(s);
-    const test::EnergyRise rise = test::worst_energy_rise(w, s.simulation.duration);
-    EXPECT_LT(rise.worst, 0.01) << file << " at t = " << rise.time << " s";
-    EXPECT_FALSE(w.events().empty()) << file;  // it derailed
-    EXPECT_EQ(w.events().front().type, "derailment") << file;
-    for (const BodyInfo& b : w.bodies()) {
-      const BodyState st = w.state({int(&b - w.bodies().data())});
-      EXPECT_TRUE(std::isfinite(st.position.norm()) && std::isfinite(st.velocity.norm())) << file << " " << b.name;
-    }
+    SCOPED_TRACE(file);
+    test::expect_bounded_derailment(w, s.simulation.duration);
+    ASSERT_FALSE(w.events().empty());
+    EXPECT_EQ(w.events().front().type, "derailment");  // the first event
   }
 }
 

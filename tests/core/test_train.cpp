@@ -143,16 +143,7 @@ TEST(Train, SwingStopPassesSideLoadBeyondMaxAngle) {
 TEST(Train, TenCarTrainRunsStablyThroughTheDerailment) {
   const Scenario s = test::load(kFreight);
   World w(s);
-  const test::EnergyRise rise = test::worst_energy_rise(w, s.simulation.duration);
-  EXPECT_LT(rise.worst, 0.01) << "at t = " << rise.time << " s";
-  EXPECT_FALSE(w.events().empty());
-  bool derailed = false;
-  for (const Event& e : w.events()) derailed = derailed || e.type == "derailment";
-  EXPECT_TRUE(derailed);
-  for (const BodyInfo& b : w.bodies()) {
-    const BodyState st = w.state({int(&b - w.bodies().data())});
-    EXPECT_TRUE(std::isfinite(st.position.norm()) && std::isfinite(st.velocity.norm())) << b.name;
-  }
+  test::expect_bounded_derailment(w, s.simulation.duration);
 }
 
 // The high-speed trainset at 150 km/h through its derailment onto the DCP:

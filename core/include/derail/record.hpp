@@ -94,6 +94,7 @@ class TimeSeriesRecorder {
   std::ostream& out_;
   RunMaxima maxima_;
   std::vector<std::vector<Face>> faces_;  // per entry of maxima_.dcp_clearance
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> wheelset_track_;  // centre, axle; this step
   // Each car body (or a lone bogie's frame) and its half length, for the
   // lateral deviation of its front, centre and rear.
   std::vector<std::pair<BodyId, double>> car_points_;

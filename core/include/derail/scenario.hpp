@@ -485,6 +485,10 @@ struct CameraSpec {
   std::string name;                // frames go to OUT/frames/<name>/: letters, digits, '_', '-'
   std::string follow;              // "": fixed; else a body ("body", "bogie_1", "wheelset_2"),
                                    // and position, look_at are offsets from its centre of gravity
+  // "world"; or "track": position and look_at are x the station, y the
+  // offset (> 0 left) and z the height above the rail top, in the track
+  // frame there, and the loader resolves them to world points.
+  std::string coordinates = "world";
   PointSpec position;              // [m] the eye
   PointSpec look_at;               // [m] the point at the image centre (z is up in the image)
   double field_of_view = 0.6981317007977318;  // [rad] vertical (40 deg)
