@@ -77,6 +77,79 @@ TEST(CurvedTrack, WagonCurvesSteadilyAtItsBalancingSpeed) {
   EXPECT_NEAR(yaw_rate, speed / r, 0.01 * speed / r);
 }
 
+// Why the inner and outer wheels do not carry equal loads at the balancing
+// speed (issue 17's must-hold 1 asks within 2 %; docs/alignment.md): each
+// wheelset's spin precesses at the curve's yaw rate, which takes a couple
+// I_y w Omega from the rails, Q_out - Q_in = 2 I_y (v / r0)(v / R) / s per
+// wheelset; and without it, each bogie's wheel loads balance the weight
+// it carries about their own contact points, which lie nearer the centre
+// line on the outer rail than on the inner. Both checked here, the last
+// 2 s of the run, in the track frame.
+TEST(CurvedTrack, WheelLoadsAtTheBalancingSpeedFollowGyroscopeAndContactPoints) {
+  struct Loads {
+    std::vector<double> q_in, q_out, y_in, y_out;  // per wheelset: means of Q [N] and contact offsets [m]
+    std::vector<double> frame_offset;             // per bogie [m]
+    std::vector<double> wheelset_offset;          // [m]
+  };
+  auto run = [](double iyy) {
+    const Scenario s = test::load("wagon-R400-curving.yaml",
+                                  {parse_override("expect=null"), parse_override("vehicle.wheelset.inertia.iyy=" +
+                                                                                 std::to_string(iyy) + " kg*m^2")});
+    World w(s);
+    const auto frames = w.bodies_with_role(BodyRole::BogieFrame);
+    const auto ws = w.bodies_with_role(BodyRole::Wheelset);
+    Loads l;
+    for (auto* v : {&l.q_in, &l.q_out, &l.y_in, &l.y_out, &l.wheelset_offset}) v->assign(ws.size(), 0.0);
+    l.frame_offset.assign(frames.size(), 0.0);
+    int n = 0;
+    while (w.time() < s.simulation.duration - 1e-9) {
+      w.step();
+      if (w.time() < s.simulation.duration - 2) continue;
+      const auto& c = w.wheel_contacts();
+      for (size_t k = 0; k < ws.size(); ++k) {
+        l.q_in[k] += c[k].wheel[0].vertical_force;  // left: the inner rail of this left-hand curve
+        l.q_out[k] += c[k].wheel[1].vertical_force;
+        l.y_in[k] += c[k].wheel[0].point.y();
+        l.y_out[k] += c[k].wheel[1].point.y();
+        l.wheelset_offset[k] += w.track_point(w.state(ws[k]).position).offset;
+      }
+      for (size_t b = 0; b < frames.size(); ++b) l.frame_offset[b] += w.track_point(w.state(frames[b]).position).offset;
+      ++n;
+    }
+    for (auto* v : {&l.q_in, &l.q_out, &l.y_in, &l.y_out, &l.wheelset_offset, &l.frame_offset})
+      for (double& x : *v) x /= n;
+    return l;
+  };
+  const Scenario s = test::load("wagon-R400-curving.yaml");
+  const WheelsetSpec& ws = s.vehicle.wheelset;
+  const Loads spinning = run(ws.inertia.iyy), still = run(1.0);
+  const double v = s.vehicle.speed, omega = v / ws.wheel_radius, yaw_rate = v / 400.0;
+  for (size_t k = 0; k < spinning.q_in.size(); ++k) {
+    const double spacing = still.y_in[k] - still.y_out[k];
+    const double gyroscopic = 2 * (ws.inertia.iyy - 1.0) * omega * yaw_rate / spacing;
+    const double measured = (spinning.q_out[k] - spinning.q_in[k]) - (still.q_out[k] - still.q_in[k]);
+    EXPECT_NEAR(measured, gyroscopic, 0.05 * gyroscopic) << "wheelset " << k;
+    EXPECT_GT(spinning.q_out[k], spinning.q_in[k]);
+  }
+  // Without the couple: each bogie's load centre, sum Q y / sum Q over its
+  // four wheels, lies under what it carries: its frame with half the car
+  // body over the frame's centre (the centre pivot), and its wheelsets.
+  const double body = s.vehicle.body->mass / 2, frame = s.vehicle.bogie.frame.mass, wheelset = ws.mass;
+  for (size_t b = 0; b < still.frame_offset.size(); ++b) {
+    double moment = 0, load = 0;
+    for (size_t k = 2 * b; k < 2 * b + 2; ++k) {
+      moment += still.q_in[k] * still.y_in[k] + still.q_out[k] * still.y_out[k];
+      load += still.q_in[k] + still.q_out[k];
+    }
+    const double carried = ((body + frame) * still.frame_offset[b] +
+                            wheelset * (still.wheelset_offset[2 * b] + still.wheelset_offset[2 * b + 1])) /
+                           (body + frame + 2 * wheelset);
+    EXPECT_NEAR(moment / load, carried, 0.5e-3) << "bogie " << b;
+    // The contacts: the outer one nearer the centre line than the inner.
+    for (size_t k = 2 * b; k < 2 * b + 2; ++k) EXPECT_LT(-still.y_out[k], still.y_in[k] - 0.01) << "wheelset " << k;
+  }
+}
+
 // At +50 % cant deficiency (1.5 x the cant the speed needs: 90.2 km/h) the
 // curving outputs give the deficiency, 80 mm, and the track's guiding
 // forces, summed over the wheelsets, carry the vehicle's unbalanced
