@@ -11,8 +11,9 @@
 // (freight-10car-52kmh-dcp1 without device and DCP) for 2 s on a 320 m
 // track and prints the wall time per simulated second against the cars.
 // --duration sets the simulated time of the SCENARIO runs (default 5 s).
-// --contact table|scan overrides the scenarios' contact.method.
-//   usage: derail_bench [SCENARIO...] [--repeat N] [--duration D] [--contact M] [--track-scale] [--train-scale]
+// --contact table|scan overrides the scenarios' contact.method, --set
+// KEY=VALUE any key (as derail run --set: simulation.time_step=0.25 ms).
+//   usage: derail_bench [SCENARIO...] [--repeat N] [--duration D] [--contact M] [--set K=V]... [--track-scale] [--train-scale]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -44,9 +45,11 @@ derail::StepProfile run_steps(derail::World& world, long steps) {
 }
 
 // Runs the scenario `repeat` times; returns the median real-time factor.
-double bench(const std::string& path, int repeat, const std::string& duration, const std::string& contact) {
+double bench(const std::string& path, int repeat, const std::string& duration, const std::string& contact,
+             const std::vector<derail::Override>& sets) {
   std::vector<derail::Override> overrides{{"simulation.duration", duration}};
   if (!contact.empty()) overrides.push_back({"contact.method", contact});
+  overrides.insert(overrides.end(), sets.begin(), sets.end());
   const derail::Scenario sc = derail::load_scenario(path, overrides);
   std::printf("scenario %s, dt %.3f ms, %.1f s simulated, %d repeats, contact %s\n", sc.name.c_str(),
               sc.simulation.time_step * 1e3, sc.simulation.duration, repeat, sc.contact.method.c_str());
@@ -141,10 +144,12 @@ int main(int argc, char** argv) {
   bool scale = false, trains = false;
   std::string duration = "5 s";
   std::string contact;  // the scenario's contact.method unless given
+  std::vector<derail::Override> sets;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--duration") && i + 1 < argc) duration = argv[++i];
     else if (!std::strcmp(argv[i], "--contact") && i + 1 < argc) contact = argv[++i];
+    else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) sets.push_back(derail::parse_override(argv[++i]));
     else if (!std::strcmp(argv[i], "--track-scale")) scale = true;
     else if (!std::strcmp(argv[i], "--train-scale")) trains = true;
     else paths.push_back(argv[i]);
@@ -158,7 +163,7 @@ int main(int argc, char** argv) {
     paths = {DERAIL_SOURCE_DIR "/scenarios/wagon-52kmh-straight.yaml",
              DERAIL_SOURCE_DIR "/scenarios/wagon-52kmh-dcp1.yaml"};
   std::vector<double> rtf;
-  for (const std::string& p : paths) rtf.push_back(bench(p, repeat, duration, contact));
+  for (const std::string& p : paths) rtf.push_back(bench(p, repeat, duration, contact, sets));
   for (size_t i = 1; i < rtf.size(); ++i)
     std::printf("real-time factor of %s / %s: %.2f\n", paths[i].c_str(), paths[0].c_str(), rtf[i] / rtf[0]);
   return 0;

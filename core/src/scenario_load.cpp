@@ -1561,7 +1561,7 @@ void validate_expect(const Scenario& s, const Validator& v) {
 
 // A scenario on an alignment (docs/alignment.md): every transition at
 // least as long as the vehicle (its cant would twist the vehicle between
-// two segments at once), and no derailment device (not laid on one yet).
+// two segments at once).
 void validate_curved(const Scenario& s, const Validator& v, double vehicle_length) {
   const TrackSpec& tr = s.track;
   // A train's: its longest car, from its first to its last wheelset.
@@ -1577,8 +1577,6 @@ void validate_curved(const Scenario& s, const Validator& v, double vehicle_lengt
       v.out_of_range(item_path("track.alignment", i) + ".length", a.length, dim::length,
                      "length >= " + format_bound(vehicle_length, dim::length) + ", the" + what + "'s length");
   }
-  if (s.derailment_device)
-    v.fail_at("derailment_device", "is not laid on an alignment yet (expected a straight track: no track.alignment)");
 }
 
 // A damper at key path `p`; `yaw`: a pair that needs its spacing.

@@ -438,8 +438,8 @@ void World::Impl::build_device() {
   SceneObject o;
   o.name = "device.guide";
   o.category = "device";
-  o.pose.position = centre;
-  o.pose.orientation = turn;
+  o.pose.position = to_world(centre);
+  o.pose.orientation = track_rotation(centre.x()) * turn;
   o.parts.push_back(box_part(Vec3(d.guide_length / 2, block / 2, (d.guide_height - z_bottom) / 2)));
   o.colour = colour_of("device");
   scene.objects.push_back(std::move(o));

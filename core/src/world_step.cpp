@@ -274,7 +274,10 @@ void World::Impl::apply_guide() {
   const WheelsetSpec& wsp = scenario.vehicle.wheelset;
   const double r = wsp.wheel_radius;
   for (size_t k = 0; k < wheelsets.size(); ++k) {
-    const BodyState& s = states[size_t(wheelsets[k].index)];
+    // In the track frame at the wheelset's station (x the station): the
+    // block is laid in track coordinates (world_build.cpp build_device).
+    BodyState s = wheelset_in_track(k);
+    if (curved) s.position.x() += wheelset_station[k];
     const Mat3 rot = rotation_of(s);
     const Vec3 centre = s.position + rot.col(1) * (guide.side * (wsp.back_to_back / 2 + kWheelWidth));
     // The highest disk point the block reaches, at the front of the rim.
@@ -297,7 +300,8 @@ void World::Impl::apply_guide() {
     // Friction against the sliding of the rim along the face.
     Vec3 vt = v - v.dot(n) * n;
     if (vt.norm() > 1e-6) f -= guide.friction * fn * vt.normalized();
-    rigid[size_t(wheelsets[k].index)]->applyForce(to_bt(f), to_bt(arm));
+    const Mat3 to_world = curved ? wheelset_frame[k].axes : Mat3::Identity();
+    rigid[size_t(wheelsets[k].index)]->applyForce(to_bt(to_world * f), to_bt(to_world * arm));
   }
 }
 

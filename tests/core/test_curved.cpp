@@ -255,6 +255,38 @@ TEST(CurvedTrack, OverSpeedDerailmentsOntoDcpsStayBounded) {
   }
 }
 
+// The derailment device follows the alignment (issue 17): on a 5 km curve
+// it lifts and pushes the leading wheelset as on the straight track, the
+// wheelset's offset and height from the centre line within 1.5 mm of the
+// straight run's until it is well off its rail (0.3 s), and the wheel
+// leaves the rail at the same step.
+TEST(CurvedTrack, DeviceOnACurveDerailsAsOnTheStraight) {
+  const std::vector<Override> base = {parse_override("expect=null"), parse_override("containment=[]"),
+                                      parse_override("simulation.duration=0.3 s")};
+  std::vector<Override> curve = base;
+  curve.push_back(parse_override(
+      "track.alignment=[{type: straight, length: 10 m}, {type: curve, length: 90 m, radius: 5000 m, direction: left}]"));
+  World straight(test::load("wagon-52kmh-dcp1.yaml", base)), curved(test::load("wagon-52kmh-dcp1.yaml", curve));
+  ASSERT_TRUE(curved.curved_track());
+  const BodyId ws = straight.bodies_with_role(BodyRole::Wheelset).front();
+  double worst = 0;
+  while (straight.time() < 0.3 - 1e-9) {
+    straight.step();
+    curved.step();
+    const TrackPoint a = straight.track_point(straight.state(ws).position);
+    const TrackPoint b = curved.track_point(curved.state(ws).position);
+    worst = std::max({worst, std::abs(a.offset - b.offset), std::abs(a.height - b.height)});
+  }
+  EXPECT_LT(worst, 1.5e-3);
+  auto derailed_at = [](const World& w) {
+    for (const Event& e : w.events())
+      if (e.type == "derailment") return e.time;
+    return -1.0;
+  };
+  EXPECT_GT(derailed_at(straight), 0.0);
+  EXPECT_NEAR(derailed_at(curved), derailed_at(straight), 1e-9);
+}
+
 // A camera placed by station and offset (coordinates: track) is resolved
 // at load to the world point of the track frame there.
 TEST(CurvedTrack, CamerasPlacedByStationFollowTheCurve) {
