@@ -122,25 +122,25 @@ instruments:
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g), DCP peak force +-15 %.
 expect:
   max_lateral_deviation:
-    - {point: wheelset_1, min: 4047 mm, max: 4957 mm}
-    - {point: wheelset_2, min: 3824 mm, max: 4685 mm}
-    - {point: wheelset_3, min: 1237 mm, max: 1524 mm}
-    - {point: wheelset_4, min: 1626 mm, max: 1998 mm}
-    - {point: body.front, min: 4446 mm, max: 5445 mm}
-    - {point: body.centre, min: 2408 mm, max: 2954 mm}
-    - {point: body.rear, min: 1579 mm, max: 1941 mm}
+    - {point: wheelset_1, min: 981 mm, max: 1210 mm}
+    - {point: wheelset_2, min: 987 mm, max: 1217 mm}
+    - {point: wheelset_3, min: 978 mm, max: 1206 mm}
+    - {point: wheelset_4, min: 977 mm, max: 1205 mm}
+    - {point: body.front, min: 1316 mm, max: 1619 mm}
+    - {point: body.centre, min: 1250 mm, max: 1539 mm}
+    - {point: body.rear, min: 1269 mm, max: 1563 mm}
   peak_acceleration:
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 12.34 g, max: 19.76 g}
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 10.16 g, max: 16.49 g}
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 18.84 g, max: 29.51 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: x, min: 31.17 g, max: 48.00 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: y, min: 27.75 g, max: 42.87 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 51.38 g, max: 78.32 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 12.67 g, max: 20.25 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: y, min: 6.66 g, max: 11.23 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 7.65 g, max: 12.73 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: x, min: 20.52 g, max: 32.03 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: y, min: 10.84 g, max: 17.51 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: z, min: 25.60 g, max: 39.65 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 12.36 g, max: 19.79 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 10.03 g, max: 16.29 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 4.55 g, max: 8.08 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: x, min: 21.25 g, max: 33.13 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: y, min: 21.72 g, max: 33.83 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 14.20 g, max: 22.54 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 12.69 g, max: 20.29 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: y, min: 6.64 g, max: 11.22 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 4.72 g, max: 8.32 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: x, min: 20.59 g, max: 32.13 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: y, min: 10.42 g, max: 16.88 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: z, min: 10.48 g, max: 16.98 g}
   dcp_peak_force: {min: 22 kN, max: 29 kN}
   contained: false

@@ -123,25 +123,25 @@ instruments:
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g), DCP peak force +-15 %.
 expect:
   max_lateral_deviation:
-    - {point: wheelset_1, min: 1507 mm, max: 1853 mm}
-    - {point: wheelset_2, min: 1851 mm, max: 2274 mm}
-    - {point: wheelset_3, min: 888 mm, max: 1096 mm}
-    - {point: wheelset_4, min: 1051 mm, max: 1296 mm}
-    - {point: body.front, min: 2178 mm, max: 2673 mm}
-    - {point: body.centre, min: 553 mm, max: 687 mm}
-    - {point: body.rear, min: 1124 mm, max: 1385 mm}
+    - {point: wheelset_1, min: 615 mm, max: 763 mm}
+    - {point: wheelset_2, min: 1472 mm, max: 1810 mm}
+    - {point: wheelset_3, min: 2088 mm, max: 2564 mm}
+    - {point: wheelset_4, min: 2674 mm, max: 3280 mm}
+    - {point: body.front, min: 1965 mm, max: 2412 mm}
+    - {point: body.centre, min: 471 mm, max: 586 mm}
+    - {point: body.rear, min: 2545 mm, max: 3122 mm}
   peak_acceleration:
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 27.50 g, max: 42.49 g}
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 16.25 g, max: 25.62 g}
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 26.32 g, max: 40.73 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: x, min: 80.54 g, max: 122.06 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: y, min: 69.50 g, max: 105.49 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 77.39 g, max: 117.33 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 26.40 g, max: 40.86 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: y, min: 18.47 g, max: 28.96 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 10.54 g, max: 17.06 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: x, min: 46.63 g, max: 71.19 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: y, min: 38.89 g, max: 59.59 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: z, min: 44.25 g, max: 67.62 g}
-  dcp_peak_force: {min: 250 kN, max: 338 kN}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 132.53 g, max: 200.05 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 65.25 g, max: 99.13 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 56.95 g, max: 86.68 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: x, min: 328.47 g, max: 493.95 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: y, min: 223.57 g, max: 336.61 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 249.56 g, max: 375.59 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 111.33 g, max: 168.24 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: y, min: 71.76 g, max: 108.89 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 75.73 g, max: 114.85 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: x, min: 275.45 g, max: 414.42 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: y, min: 180.95 g, max: 272.67 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: z, min: 206.26 g, max: 310.64 g}
+  dcp_peak_force: {min: 257 kN, max: 347 kN}
   contained: false

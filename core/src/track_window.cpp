@@ -26,8 +26,9 @@ struct Span {
 
 }  // namespace
 
-void World::Impl::add_track_object(std::unique_ptr<btCollisionObject> obj, int grp,
-                                   std::optional<std::array<double, 2>> stations) {
+void World::Impl::add_track_object(std::unique_ptr<TrackObject> obj, int grp,
+                                   std::optional<std::array<double, 2>> stations, std::optional<double> top) {
+  if (top) obj->top = *top + gContactBreakingThreshold;
   btVector3 lo, hi;
   obj->getCollisionShape()->getAabb(obj->getWorldTransform(), lo, hi);
   if (stations) track_slots.push_back({(*stations)[0], (*stations)[1], grp, false, false});

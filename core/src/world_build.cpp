@@ -132,12 +132,13 @@ int World::Impl::add_track_box(const std::string& name, const std::string& categ
   // shape's own half extents come back through its margin, rounded).
   btCollisionShape*& shape = box_shapes[{half.x(), half.y(), half.z()}];
   if (!shape) shape = keep(std::make_unique<btBoxShape>(to_bt(half)));
-  auto obj = std::make_unique<btCollisionObject>();
+  auto obj = std::make_unique<TrackObject>();
   obj->setCollisionShape(shape);
   // Laid in track coordinates, turned with the track frame at its station.
   const Vec3 centre = to_world(track_centre);
   const Eigen::Quaterniond rotation = track_rotation(track_centre.x()) * track_orientation;
   std::optional<std::array<double, 2>> stations;
+  std::optional<double> top;
   if (curved) {
     btVector3 lo, hi;
     btTransform local;
@@ -147,6 +148,7 @@ int World::Impl::add_track_box(const std::string& name, const std::string& categ
                                    track_orientation.w()));
     shape->getAabb(local, lo, hi);
     stations = std::array<double, 2>{lo.x(), hi.x()};
+    top = hi.z();
   }
   btTransform t;
   t.setIdentity();
@@ -168,7 +170,7 @@ int World::Impl::add_track_box(const std::string& name, const std::string& categ
   obj->setUserIndex(int(kind));
   obj->setUserIndex2(index);
   if (category != "rail" && category != "device") add_impact_target(*obj, m, kind, index, name);
-  add_track_object(std::move(obj), grp, stations);
+  add_track_object(std::move(obj), grp, stations, top);
 
   SceneObject o;
   o.name = name;
@@ -253,7 +255,7 @@ void World::Impl::add_rail_head(const std::string& name, double side, int grp, i
   const double head_width = table.max_y() - table.min_y();
   rail_head[side > 0 ? 0 : 1] = {head_centre - head_width / 2, head_centre + head_width / 2};
   for (int i = 0; i < segments; ++i) {
-    auto obj = std::make_unique<btCollisionObject>();
+    auto obj = std::make_unique<TrackObject>();
     obj->setCollisionShape(shape);
     const double station = (i + 0.5) * seg_len;
     const Eigen::Quaterniond q = track_rotation(station);

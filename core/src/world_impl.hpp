@@ -266,6 +266,15 @@ struct Guide {
 
 // A static track object and whether it is in Bullet's world now
 // (track_window.cpp: only those near a moving body are).
+// A static track object (every collision object that is not a rigid
+// body): on a curved track it knows its top.
+struct TrackObject : public btCollisionObject {
+  // [m] on a curved track: its highest point above the rail-top plane in
+  // the track frame there, its contact threshold included (as Bullet widens
+  // a bounding box); infinite: it may reach any height.
+  double top = INFINITY;
+};
+
 struct TrackSlot {
   double x0 = 0, x1 = 0;   // its extent along the track [m]
   int group = 0;           // collision group (group::...)
@@ -426,9 +435,12 @@ struct World::Impl {
   void end_wall_step(double t);    // after either
   // Track objects (track_window.cpp).
   // `stations`: its extent along the track; absent, its world x extent
-  // (the same on a straight track).
-  void add_track_object(std::unique_ptr<btCollisionObject> obj, int grp,
-                        std::optional<std::array<double, 2>> stations = std::nullopt);
+  // (the same on a straight track). `top`: on a curved track, its highest
+  // point above the rail-top plane in the track frame there (for
+  // cannot_touch; absent: it may reach any height).
+  void add_track_object(std::unique_ptr<TrackObject> obj, int grp,
+                        std::optional<std::array<double, 2>> stations = std::nullopt,
+                        std::optional<double> top = std::nullopt);
   // Track coordinates (station, offset, height) to the world's, and the
   // track frame's rotation at a station (identity on a straight track).
   Vec3 to_world(const Vec3& track) const;

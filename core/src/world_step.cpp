@@ -362,8 +362,12 @@ bool World::Impl::cannot_touch(const btCollisionObject* a, const btCollisionObje
   const std::array<bool, 2>& on = on_rail[size_t(a->getUserIndex2())];
   if (!on[0] || !on[1]) return false;
   // The other object's bounding box (the contact threshold included) lies
-  // wholly below where a wheel standing on its rail head can reach.
-  return double(b->getBroadphaseHandle()->m_aabbMax.z()) < -contact->profile_depth() - kRunningReach;
+  // wholly below where a wheel standing on its rail head can reach: in
+  // world z on a straight track, in the track frame's on a curve (its cant
+  // lifts the outer clamps above the world's reach).
+  const double reach = -contact->profile_depth() - kRunningReach;
+  if (!curved) return double(b->getBroadphaseHandle()->m_aabbMax.z()) < reach;
+  return b->getInternalType() == btCollisionObject::CO_COLLISION_OBJECT && static_cast<const TrackObject*>(b)->top < reach;
 }
 
 void World::Impl::set_wheelset_mask(int k) {

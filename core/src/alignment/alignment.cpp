@@ -64,7 +64,14 @@ Alignment::Alignment(const std::vector<SegmentSpec>& segments) {
 
   // Nodes every kNodeSpacing (and at every segment's start and end).
   nodes_.push_back({0, 0, 0, 0});
-  for (const Piece& p : pieces_) {
+  for (Piece& p : pieces_) {
+    p.start = Eigen::Vector2d(nodes_.back().x, nodes_.back().y);
+    p.tangent0 = Eigen::Vector2d(std::cos(p.heading0), std::sin(p.heading0));
+    if (p.constant() && p.k0 != 0) p.centre = p.start + Eigen::Vector2d(-p.tangent0.y(), p.tangent0.x()) / p.k0;
+    if (p.cant0 == p.cant1) {
+      const double roll = std::asin(p.cant0 / kCantBase);
+      p.cos_roll = std::cos(roll), p.sin_roll = std::sin(roll);
+    }
     const int steps = std::max(1, int(std::ceil(p.length / kNodeSpacing)));
     for (int k = 1; k <= steps; ++k) {
       const Node& a = nodes_.back();
@@ -90,6 +97,12 @@ int Alignment::piece_at(double s) const {
 
 Eigen::Vector2d Alignment::advance(const Piece& p, double from, double to) {
   const double h = (to - from) / 2, mid = (to + from) / 2;
+  if (p.k0 == p.k1) {
+    // A chord of constant curvature k: 2 sin(k h) / k along the mid heading.
+    const double th = heading_at(p, mid), k = p.k0;
+    const double chord = k == 0 ? 2 * h : 2 * std::sin(k * h) / k;
+    return chord * Eigen::Vector2d(std::cos(th), std::sin(th));
+  }
   Eigen::Vector2d d(0, 0);
   for (int q = 0; q < 5; ++q) {
     const double th = heading_at(p, mid + h * kGaussX[q]);
@@ -103,6 +116,26 @@ double Alignment::heading_at(const Piece& p, double s) {
   return p.heading0 + p.k0 * u + (p.k1 - p.k0) * u * u / (2 * p.length);
 }
 
+Alignment::Plan Alignment::plan_at(double s) const {
+  const int i = piece_at(s);
+  const Piece& p = pieces_[size_t(i)];
+  if (p.constant()) {
+    if (p.k0 == 0) return {p.start + (s - p.s0) * p.tangent0, p.tangent0, p.heading0, 0.0, i};
+    // On the circle about its centre.
+    const double h = heading_at(p, s);
+    const Eigen::Vector2d t(std::cos(h), std::sin(h));
+    return {p.centre + Eigen::Vector2d(t.y(), -t.x()) / p.k0, t, h, p.k0, i};
+  }
+  // Integrate from the node at or before s.
+  auto it = std::upper_bound(nodes_.begin(), nodes_.end(), s, [](double v, const Node& n) { return v < n.s; });
+  const Node& a = *(it == nodes_.begin() ? it : it - 1);
+  const Eigen::Vector2d d = advance(p, a.s, s);
+  const double u = (s - p.s0) / p.length;
+  const double h = heading_at(p, s);
+  return {Eigen::Vector2d(a.x + d.x(), a.y + d.y()), Eigen::Vector2d(std::cos(h), std::sin(h)), h,
+          p.k0 + (p.k1 - p.k0) * u, i};
+}
+
 Frame Alignment::at(double s) const {
   Frame f;
   if (pieces_.empty()) {
@@ -111,26 +144,24 @@ Frame Alignment::at(double s) const {
     return f;
   }
   const double sc = std::clamp(s, 0.0, length_);
-  const Piece& p = pieces_[size_t(piece_at(sc))];
-  // Integrate from the node at or before sc.
-  auto it = std::upper_bound(nodes_.begin(), nodes_.end(), sc, [](double v, const Node& n) { return v < n.s; });
-  const Node& a = *(it == nodes_.begin() ? it : it - 1);
-  const Eigen::Vector2d d = advance(p, a.s, sc);
+  const Plan plan = plan_at(sc);
+  const Piece& p = pieces_[size_t(plan.piece)];
   const double u = (sc - p.s0) / p.length;
-  f.heading = heading_at(p, sc);
-  f.curvature = p.k0 + (p.k1 - p.k0) * u;
+  f.heading = plan.heading;
+  f.curvature = plan.curvature;
   const double cant = p.cant0 + (p.cant1 - p.cant0) * u;
   f.cant = std::abs(cant);
   f.roll = std::asin(cant / kCantBase);
-  const Eigen::Vector3d t(std::cos(f.heading), std::sin(f.heading), 0);
+  const Eigen::Vector3d t(plan.tangent.x(), plan.tangent.y(), 0);
   const Eigen::Vector3d n(-t.y(), t.x(), 0);  // left, in plan
   const Eigen::Vector3d up(0, 0, 1);
-  const double cr = std::cos(f.roll), sr = std::sin(f.roll);
+  const bool ramped = p.cant0 != p.cant1;
+  const double cr = ramped ? std::cos(f.roll) : p.cos_roll, sr = ramped ? std::sin(f.roll) : p.sin_roll;
   f.axes.col(0) = t;
   // Turned about the tangent by -roll: the right rail (at -y) rises.
   f.axes.col(1) = cr * n - sr * up;
   f.axes.col(2) = sr * n + cr * up;
-  f.origin = Eigen::Vector3d(a.x + d.x(), a.y + d.y(), 0) + (s - sc) * t;  // beyond an end: along its tangent
+  f.origin = Eigen::Vector3d(plan.point.x(), plan.point.y(), 0) + (s - sc) * t;  // beyond an end: along its tangent
   return f;
 }
 
@@ -144,16 +175,37 @@ Station Alignment::project(const Eigen::Vector3d& p, double hint) const {
       if (d < best) best = d, s = n.s;
     }
   }
-  // Newton on (p - c(s)) . t(s) = 0 in plan; its derivative is
-  // -(1 - kappa (p - c) . n).
-  for (int i = 0; i < 20; ++i) {
-    const Frame f = at(s);
-    const Eigen::Vector2d d(p.x() - f.origin.x(), p.y() - f.origin.y());
-    const Eigen::Vector2d t(f.axes(0, 0), f.axes(1, 0)), n(-t.y(), t.x());
-    const double step = d.dot(t) / std::max(0.1, 1 - f.curvature * d.dot(n));
+  // On a straight or a curve, in closed form when the foot lies on the
+  // same piece as the start.
+  bool solved = pieces_.empty();
+  if (!solved) {
+    const Piece& q = pieces_[size_t(piece_at(std::clamp(s, 0.0, length_)))];
+    if (q.constant()) {
+      const Eigen::Vector2d d = p.head<2>() - (q.k0 == 0 ? q.start : q.centre);
+      double foot = q.s0 + d.dot(q.tangent0);
+      if (q.k0 != 0) {
+        // The heading whose radius points at p: (p - centre) is (sin h, -cos h) / k.
+        const double towards = std::atan2(d.y(), d.x()) + (q.k0 > 0 ? M_PI / 2 : -M_PI / 2);
+        const double near = heading_at(q, std::clamp(s, q.s0, q.s0 + q.length));
+        const double h = near + std::remainder(towards - near, 2 * M_PI);
+        foot = q.s0 + (h - q.heading0) / q.k0;
+      }
+      if (foot >= q.s0 && foot <= q.s0 + q.length) s = foot, solved = true;
+    }
+  }
+  // Else Newton on (p - c(s)) . t(s) = 0 in plan; its derivative is
+  // -(1 - kappa (p - c) . n). In plan only: the frame once, at the end.
+  for (int i = 0; i < 20 && !solved; ++i) {
+    const double sc = std::clamp(s, 0.0, length_);
+    const Plan plan = plan_at(sc);
+    const Eigen::Vector2d t = plan.tangent, n(-t.y(), t.x());
+    const Eigen::Vector2d c = plan.point + (s - sc) * t;  // beyond an end: along its tangent
+    const Eigen::Vector2d d(p.x() - c.x(), p.y() - c.y());
+    const double step = d.dot(t) / std::max(0.1, 1 - (s == sc ? plan.curvature : 0.0) * d.dot(n));
     s += step;
     if (std::abs(step) < 1e-12) break;
   }
+  if (pieces_.empty()) s = p.x();
   const Frame f = at(s);
   const Eigen::Vector3d local = f.axes.transpose() * (p - f.origin);
   return {s, local.y(), local.z()};

@@ -95,14 +95,30 @@ class Alignment {
     double k0, k1;                 // curvature at its start and end
     double cant0, cant1;           // signed: > 0 raises the right rail
     double heading0;               // [rad] at its start
+    // Set once the line is laid: its start point and tangent; a curve's
+    // centre; the roll's cosine and sine where the cant is constant.
+    Eigen::Vector2d start = Eigen::Vector2d::Zero(), tangent0 = Eigen::Vector2d::UnitX();
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    double cos_roll = 1, sin_roll = 0;
+    bool constant() const { return k0 == k1; }  // a straight or a curve: in closed form
   };
   struct Node {                    // the centre line every kNodeSpacing
     double s, x, y, heading;
   };
+  // The centre line in plan at station s (within [0, length]): its point,
+  // tangent, heading and curvature, and the piece it lies on; in closed
+  // form on a straight or a curve, from the nodes on a transition.
+  struct Plan {
+    Eigen::Vector2d point, tangent;
+    double heading, curvature;
+    int piece;
+  };
+  Plan plan_at(double s) const;
   int piece_at(double s) const;
   static double heading_at(const Piece& p, double s);
   // The centre line's plan displacement from station `from` to `to` within
-  // piece p (5-point Gauss-Legendre on the heading).
+  // piece p: in closed form on a straight or a curve, by 5-point
+  // Gauss-Legendre on the heading on a transition.
   static Eigen::Vector2d advance(const Piece& p, double from, double to);
   std::vector<Piece> pieces_;
   std::vector<Node> nodes_;
