@@ -52,7 +52,9 @@ commands:
         FILE (--set edits them); writes RUN_DIR/frames/<camera>/.
   plot RUN_DIR [--out DIR]
         PNG time histories of a run with gnuplot (lateral displacement,
-        X velocity and displacement, filtered accelerations, DCP force);
+        X velocity and displacement, filtered accelerations, DCP force,
+        coupler forces; on a curved track the alignment in plan and its
+        curvature and cant);
         writes DIR (default RUN_DIR/plots)/<plot>.png, .csv and plots.gp.
   resolve SCENARIO [--set KEY=VALUE]... [LIMITS]
         validate the scenario and print it with every value in SI units.

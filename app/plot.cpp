@@ -14,6 +14,7 @@
 #include <string_view>
 #include <tuple>
 
+#include "derail/alignment_plan.hpp"
 #include "derail/filter.hpp"
 #include "derail/instruments.hpp"
 #include "derail/record.hpp"
@@ -185,15 +186,19 @@ std::vector<std::string> plot_run(const std::string& run_dir, const std::string&
     return b.starts_with("wheelset_") || b.find(".wheelset_") != std::string::npos;
   };
 
-  // Lateral displacement: the trackers and every wheelset.
+  // Lateral displacement: the trackers and every wheelset; on a curved
+  // track each wheelset's offset from the alignment.
+  const bool curved = !sc.track.alignment.empty();
   Table in;
   if (fs::exists(dir / "instruments.csv")) in = read_csv(dir / "instruments.csv");
   {
     std::vector<Series> s;
+    const std::string lateral = curved ? ".offset" : ".y";
     for (const std::string& b : bodies)
-      if (is_wheelset(b)) s.push_back({b + ".y", &ts.columns[size_t(ts.find(b + ".y"))], {}});
-    plot("lateral_displacement_wheelsets", sc.name + ": lateral displacement of the wheelsets", time, s,
-         {{"y [m]", range(2, int(s.size()))}});
+      if (is_wheelset(b)) s.push_back({b + lateral, &ts.columns[size_t(ts.find(b + lateral))], {}});
+    plot("lateral_displacement_wheelsets",
+         sc.name + ": lateral displacement of the wheelsets" + (curved ? " from the alignment" : ""), time, s,
+         {{curved ? "offset [m]" : "y [m]", range(2, int(s.size()))}});
     std::vector<Series> tr;
     for (const derail::InstrumentSpec& i : sc.instruments)
       if (i.type == "tracker" && in.find(i.name + ".y") >= 0)
@@ -262,6 +267,51 @@ std::vector<std::string> plot_run(const std::string& run_dir, const std::string&
     if (!s.empty())
       plot("coupler_force", sc.name + ": coupler forces (+ drawing, - buffing)", time, s,
            {{"force [kN]", range(2, int(s.size()))}});
+  }
+  // The alignment: in plan with the leading wheelset's path, and its
+  // curvature and cant along the stations with the stations the leading
+  // wheelset covered.
+  if (curved) {
+    const std::vector<derail::AlignmentSample> line = derail::sample_alignment(sc.track.alignment, 1.0);
+    std::string text = "station,x,y,curvature [1/km],cant [mm]\n";
+    for (const derail::AlignmentSample& a : line) {
+      char row[160];
+      std::snprintf(row, sizeof row, "%.3f,%.4f,%.4f,%.6f,%.2f\n", a.station, a.x, a.y, 1e3 * a.curvature, 1e3 * a.cant);
+      text += row;
+    }
+    write_text(out / "alignment.csv", text);
+    std::string first;  // the leading wheelset
+    for (const std::string& b : bodies)
+      if (is_wheelset(b)) { first = b; break; }
+    const std::vector<Series> path = {{first + ".x", &ts.columns[size_t(ts.find(first + ".x"))], {}},
+                                      {first + ".y", &ts.columns[size_t(ts.find(first + ".y"))], {}},
+                                      {first + ".station", &ts.columns[size_t(ts.find(first + ".station"))], {}}};
+    write_data(out / "alignment_path.csv", time, path);
+    const std::string a = quote((out / "alignment.csv").string()), v = quote((out / "alignment_path.csv").string());
+    gp += "set terminal pngcairo size 1200,900 noenhanced\n";
+    gp += "set output " + quote((out / "alignment_plan.png").string()) + "\n";
+    gp += "set title " + quote(sc.name + ": the alignment in plan and " + first + "'s path") + "\n";
+    gp += "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset size ratio -1\n";
+    gp += "plot " + a + " using 2:3 with lines lw 3 title 'centre line', " + v + " using 2:3 with lines title " +
+          quote(first) + "\n";
+    gp += "unset title\nset size noratio\nset output\n";
+    pngs.push_back("alignment_plan.png");
+    gp += "set terminal pngcairo size 1200,820 noenhanced\n";
+    gp += "set output " + quote((out / "alignment_profile.png").string()) + "\n";
+    gp += "set multiplot layout 2,1 title " + quote(sc.name + ": curvature and cant along the stations") + "\n";
+    gp += "set xlabel 'station [m]'\n";
+    // The stations the leading wheelset ran over, shaded.
+    const auto& st = ts.columns[size_t(ts.find(first + ".station"))];
+    char span[200];
+    std::snprintf(span, sizeof span, "set obj 1 rect from %.3f, graph 0 to %.3f, graph 1 fc rgb '#dddddd' fs solid 0.5 behind\n",
+                  st.front(), st.back());
+    for (const auto& [label, col] : {std::pair{"curvature [1/km]", 4}, std::pair{"cant [mm]", 5}}) {
+      gp += span;
+      gp += std::string("set ylabel ") + quote(label) + "\nplot " + a + " using 1:" + std::to_string(col) +
+            " with lines lw 2 title " + quote(label) + "\n";
+    }
+    gp += "unset obj 1\nunset multiplot\nset output\n";
+    pngs.push_back("alignment_profile.png");
   }
   write_text(out / "plots.gp", gp);
   run_gnuplot(out / "plots.gp");

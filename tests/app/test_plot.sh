@@ -49,6 +49,21 @@ check "no dcp_force.png without walls" test ! -e "$tmp/bogie-plots/dcp_force.png
 check "no acceleration plot without accelerometers" test -z "$(ls "$tmp/bogie-plots" | grep acceleration_)"
 check "no coupler_force.png without a train" test ! -e "$tmp/bogie-plots/coupler_force.png"
 
+check "no alignment plots on a straight track" test ! -e "$tmp/bogie-plots/alignment_plan.png"
+
+# A curved track: the offsets from the alignment, the alignment in plan and
+# its curvature and cant along the stations.
+"$derail" run "$src/scenarios/wagon-R400-curving.yaml" --out "$tmp/curve" --no-render --quiet \
+  --set "simulation.duration=0.3 s" --set "expect=null"
+"$derail" plot "$tmp/curve" --quiet
+check "curved plot exits 0" test $? -eq 0
+check "curved wheelsets plotted by offset" grep -q "wheelset_1.offset" "$tmp/curve/plots/lateral_displacement_wheelsets.csv"
+for p in alignment_plan alignment_profile; do
+  check "$p.png is a non-empty PNG" is_png "$tmp/curve/plots/$p.png"
+done
+check "alignment.csv has every metre of the 350 m line" test "$(wc -l < "$tmp/curve/plots/alignment.csv")" -eq 352
+check "alignment.csv ends in the curve" grep -q "^350.000,.*,2.500000,160.00$" "$tmp/curve/plots/alignment.csv"
+
 # A train: its wheelsets (car_k.wheelset_j) are plotted, and its couplers.
 "$derail" run "$src/scenarios/freight-10car-52kmh-dcp1.yaml" --out "$tmp/train" --no-render --quiet \
   --set "simulation.duration=0.3 s" --set "train.cars[0].count=2" --set "expect=null" --set "instruments=[]"

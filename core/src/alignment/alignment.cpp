@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "derail/alignment_plan.hpp"
+
 namespace derail::alignment {
 namespace {
 
@@ -249,3 +251,20 @@ double nadal_limit(double flange_angle, double friction) {
 }
 
 }  // namespace derail::alignment
+
+namespace derail {
+
+std::vector<AlignmentSample> sample_alignment(const std::vector<AlignmentSegmentSpec>& segments, double spacing) {
+  std::vector<AlignmentSample> out;
+  if (segments.empty() || !(spacing > 0)) return out;
+  const alignment::Alignment line(alignment::segments_of(segments));
+  const long n = std::max(1L, long(std::ceil(line.length() / spacing - 1e-9)));
+  for (long i = 0; i <= n; ++i) {
+    const double s = std::min(line.length(), double(i) * spacing);
+    const alignment::Frame f = line.at(s);
+    out.push_back({s, f.origin.x(), f.origin.y(), f.curvature, f.cant});
+  }
+  return out;
+}
+
+}  // namespace derail
