@@ -204,11 +204,17 @@ TEST(CurvedTrack, WagonLeavesATightCurveAtOverSpeed) {
   EXPECT_TRUE(derails("230 km/h"));
 }
 
-TEST(CurvedTrack, ShippedOverSpeedSweepPrepares) {
-  const PreparedSweep p =
-      prepare_sweep(load_sweep(std::string(DERAIL_SOURCE_DIR) + "/scenarios/sweeps/wagon-curve-overspeed.yaml"));
-  ASSERT_EQ(p.plan.cases.size(), 24u);
-  EXPECT_EQ(p.plan.parameters, (std::vector<std::string>{"track.alignment[2].radius", "vehicle.speed"}));
+TEST(CurvedTrack, ShippedOverSpeedSweepsPrepare) {
+  const std::string dir = std::string(DERAIL_SOURCE_DIR) + "/scenarios/sweeps/";
+  const PreparedSweep map = prepare_sweep(load_sweep(dir + "wagon-curve-overspeed.yaml"));
+  ASSERT_EQ(map.plan.cases.size(), 24u);
+  EXPECT_EQ(map.plan.parameters, (std::vector<std::string>{"track.alignment[2].radius", "vehicle.speed"}));
+  // 200 ... 240 km/h in 5 km/h steps, the end included.
+  EXPECT_EQ(prepare_sweep(load_sweep(dir + "wagon-R400-derailment-speed.yaml")).plan.cases.size(), 9u);
+  // Two wall types x 10 random speeds, every case a valid scenario.
+  const PreparedSweep dcp = prepare_sweep(load_sweep(dir + "wagon-R400-overspeed-containment.yaml"));
+  ASSERT_EQ(dcp.plan.cases.size(), 20u);
+  EXPECT_EQ(dcp.plan.parameters, (std::vector<std::string>{"containment", "vehicle.speed"}));
 }
 
 // DCP walls follow the alignment (issue 17): every box of the outer Type 3
