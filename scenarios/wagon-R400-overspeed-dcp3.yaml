@@ -1,7 +1,7 @@
 # The study's wagon (as in wagon-R400-curving.yaml) over-speeding into a
 # 400 m curve with 160 mm of cant, with no derailment device, onto a DCP
 # Type 3 outside both rails. Issue 17's over-speed case; docs/alignment.md "Over-speed onto DCPs".
-# The sweep scenarios/sweeps/wagon-curve-overspeed.yaml finds that the
+# The sweep scenarios/sweeps/wagon-R400-derailment-speed.yaml finds that the
 # wagon stays on this curve up to 225 km/h and leaves it from 230 km/h
 # (the rigid vehicle's overturning speed by formula: 253 km/h); at 235 km/h
 # it leaves by itself some 80 m into the curve, outwards (to the right),
