@@ -2242,6 +2242,7 @@ void complete_alignment(Scenario& s, const Validator& v) {
 // Cameras placed by station (coordinates: track) become world points:
 // the resolved scenario gives the eye and target the renderer uses.
 void complete_cameras(Scenario& s, const Validator& v) {
+  std::optional<alignment::Alignment> line;  // laid once, for the first camera that needs it
   for (std::size_t i = 0; i < s.cameras.size(); ++i) {
     CameraSpec& c = s.cameras[i];
     const std::string p = item_path("cameras", i);
@@ -2256,11 +2257,11 @@ void complete_cameras(Scenario& s, const Validator& v) {
       continue;
     }
     // A straight track's frame is the world's.
-    const alignment::Alignment line = s.track.alignment.empty()
-                                          ? alignment::Alignment::straight(std::max(s.track.length, 1.0))
-                                          : alignment::Alignment(alignment::segments_of(s.track.alignment));
+    if (!line)
+      line = s.track.alignment.empty() ? alignment::Alignment::straight(std::max(s.track.length, 1.0))
+                                       : alignment::Alignment(alignment::segments_of(s.track.alignment));
     for (PointSpec* q : {&c.position, &c.look_at}) {
-      const alignment::Frame f = line.at(q->x);
+      const alignment::Frame f = line->at(q->x);
       const Eigen::Vector3d w = f.origin + f.axes * Eigen::Vector3d(0, q->y, q->z);
       *q = {w.x(), w.y(), w.z()};
     }
