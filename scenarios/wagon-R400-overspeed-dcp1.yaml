@@ -15,7 +15,9 @@ description: Study wagon at 235 km/h in a 400 m curve with 160 mm cant, derailin
 
 simulation:
   duration: 6 s                # the curve from 2 s on; it leaves its rails at about 3.2 s
-  time_step: 0.5 ms            # default; primary 160 kN/mm and Hertz contact need <= 0.5 ms
+  time_step: 0.0625 ms         # converged here, not at the 0.5 ms default: the car leans out on its
+                               # outer wheels (and on a Type 3 wall), a marginal state; the Type 3
+                               # outcome moves with the step down to 0.0625 ms (docs/alignment.md)
 
 output:
   timeseries_rate: 200 Hz
@@ -122,25 +124,25 @@ instruments:
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g), DCP peak force +-15 %.
 expect:
   max_lateral_deviation:
-    - {point: wheelset_1, min: 981 mm, max: 1210 mm}
-    - {point: wheelset_2, min: 987 mm, max: 1217 mm}
-    - {point: wheelset_3, min: 978 mm, max: 1206 mm}
-    - {point: wheelset_4, min: 977 mm, max: 1205 mm}
-    - {point: body.front, min: 1316 mm, max: 1619 mm}
-    - {point: body.centre, min: 1250 mm, max: 1539 mm}
-    - {point: body.rear, min: 1269 mm, max: 1563 mm}
+    - {point: wheelset_1, min: 890 mm, max: 1099 mm}
+    - {point: wheelset_2, min: 920 mm, max: 1136 mm}
+    - {point: wheelset_3, min: 887 mm, max: 1095 mm}
+    - {point: wheelset_4, min: 882 mm, max: 1089 mm}
+    - {point: body.front, min: 1220 mm, max: 1503 mm}
+    - {point: body.centre, min: 1150 mm, max: 1417 mm}
+    - {point: body.rear, min: 1181 mm, max: 1454 mm}
   peak_acceleration:
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 12.36 g, max: 19.79 g}
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 10.03 g, max: 16.29 g}
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 4.55 g, max: 8.08 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: x, min: 21.25 g, max: 33.13 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: y, min: 21.72 g, max: 33.83 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 14.20 g, max: 22.54 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 12.69 g, max: 20.29 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: y, min: 6.64 g, max: 11.22 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 4.72 g, max: 8.32 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: x, min: 20.59 g, max: 32.13 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: y, min: 10.42 g, max: 16.88 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: z, min: 10.48 g, max: 16.98 g}
-  dcp_peak_force: {min: 22 kN, max: 29 kN}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 5.89 g, max: 10.09 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 12.59 g, max: 20.14 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 4.60 g, max: 8.16 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: x, min: 18.79 g, max: 29.43 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: y, min: 26.68 g, max: 41.26 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 15.72 g, max: 24.83 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 8.20 g, max: 13.55 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: y, min: 8.37 g, max: 13.81 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 4.16 g, max: 7.49 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: x, min: 14.50 g, max: 23.00 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: y, min: 11.22 g, max: 18.09 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: z, min: 10.90 g, max: 17.60 g}
+  dcp_peak_force: {min: 31 kN, max: 43 kN}
   contained: false

@@ -5,17 +5,24 @@
 # wagon stays on this curve up to 225 km/h and leaves it from 230 km/h
 # (the rigid vehicle's overturning speed by formula: 253 km/h); at 235 km/h
 # it leaves by itself some 80 m into the curve, outwards (to the right),
-# its inner (left) wheels lifting first. One of two scenarios that differ
-# only in `containment`: wagon-R400-overspeed-dcp1 and -dcp3.
+# its inner (left) wheels lifting first. With this Type 3 wall the car,
+# leaning out, comes onto the wall by its bogie frames' corners at 2.9 s
+# and is held there: its outer wheels ride on their flanges, its inner
+# wheels lifted (by some 0.28 m: an overturning the wall holds), and no
+# wheel falls off its rail (at the converged step below; at the 0.5 ms
+# default it rolls over the wall). One of two scenarios that differ only
+# in `containment`: wagon-R400-overspeed-dcp1 and -dcp3.
 #
 # Values marked "study" come from the paper's tables; values marked
 # "assumption" are not given by the study and were chosen as stated.
 name: wagon-R400-overspeed-dcp3
-description: Study wagon at 235 km/h in a 400 m curve with 160 mm cant, derailing by over-speed onto a DCP Type 3 (outside both rails).
+description: Study wagon at 235 km/h in a 400 m curve with 160 mm cant, overturning by over-speed onto a DCP Type 3 (outside both rails), which holds it.
 
 simulation:
-  duration: 6 s                # the curve from 2 s on; it leaves its rails at about 3.2 s
-  time_step: 0.5 ms            # default; primary 160 kN/mm and Hertz contact need <= 0.5 ms
+  duration: 6 s                # the curve from 2 s on; on the wall from 2.9 s
+  time_step: 0.0625 ms         # converged here, not at the 0.5 ms default: the car leans out on its
+                               # outer wheels (and on a Type 3 wall), a marginal state; the Type 3
+                               # outcome moves with the step down to 0.0625 ms (docs/alignment.md)
 
 output:
   timeseries_rate: 200 Hz
@@ -123,25 +130,25 @@ instruments:
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g), DCP peak force +-15 %.
 expect:
   max_lateral_deviation:
-    - {point: wheelset_1, min: 615 mm, max: 763 mm}
-    - {point: wheelset_2, min: 1472 mm, max: 1810 mm}
-    - {point: wheelset_3, min: 2088 mm, max: 2564 mm}
-    - {point: wheelset_4, min: 2674 mm, max: 3280 mm}
-    - {point: body.front, min: 1965 mm, max: 2412 mm}
-    - {point: body.centre, min: 471 mm, max: 586 mm}
-    - {point: body.rear, min: 2545 mm, max: 3122 mm}
+    - {point: wheelset_1, min: 99 mm, max: 132 mm}
+    - {point: wheelset_2, min: 95 mm, max: 127 mm}
+    - {point: wheelset_3, min: 99 mm, max: 132 mm}
+    - {point: wheelset_4, min: 94 mm, max: 126 mm}
+    - {point: body.front, min: 275 mm, max: 347 mm}
+    - {point: body.centre, min: 235 mm, max: 299 mm}
+    - {point: body.rear, min: 276 mm, max: 349 mm}
   peak_acceleration:
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 132.53 g, max: 200.05 g}
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 65.25 g, max: 99.13 g}
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 56.95 g, max: 86.68 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: x, min: 328.47 g, max: 493.95 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: y, min: 223.57 g, max: 336.61 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 249.56 g, max: 375.59 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 111.33 g, max: 168.24 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: y, min: 71.76 g, max: 108.89 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 75.73 g, max: 114.85 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: x, min: 275.45 g, max: 414.42 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: y, min: 180.95 g, max: 272.67 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: z, min: 206.26 g, max: 310.64 g}
-  dcp_peak_force: {min: 257 kN, max: 347 kN}
-  contained: false
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 0.60 g, max: 2.15 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 0.84 g, max: 2.51 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 0.00 g, max: 0.74 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: x, min: 1.39 g, max: 3.34 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: y, min: 1.45 g, max: 3.42 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 0.00 g, max: 0.79 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 0.52 g, max: 2.02 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: y, min: 0.58 g, max: 2.11 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: z, min: 0.00 g, max: 0.69 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: x, min: 1.53 g, max: 3.55 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: y, min: 0.92 g, max: 2.63 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: z, min: 0.00 g, max: 0.71 g}
+  dcp_peak_force: {min: 54 kN, max: 73 kN}
+  contained: true

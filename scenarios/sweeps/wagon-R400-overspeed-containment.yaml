@@ -5,7 +5,9 @@
 # 250 km/h (its derailment speed on this curve is 230 km/h:
 # wagon-R400-derailment-speed.yaml): 2 x 10 = 20 cases of 6 s. A
 # derailment there is chaotic, so one run is one sample: this gives the
-# fraction contained and the envelope of the design load per type.
+# fraction contained and the envelope of the design load per type, at the
+# base's 0.0625 ms step, where the Type 3 outcome is converged
+# (wagon-R400-overspeed-time-step.yaml shows it moving with the step).
 # docs/alignment.md "Over-speed onto DCPs" has the result.
 name: wagon-R400-overspeed-containment
 base: ../wagon-R400-overspeed-dcp1.yaml

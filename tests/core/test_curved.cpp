@@ -3,6 +3,7 @@
 // steadily at its balancing speed in a 400 m curve with 160 mm of cant.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "derail/curving.hpp"
@@ -215,6 +216,20 @@ TEST(CurvedTrack, ShippedOverSpeedSweepsPrepare) {
   const PreparedSweep dcp = prepare_sweep(load_sweep(dir + "wagon-R400-overspeed-containment.yaml"));
   ASSERT_EQ(dcp.plan.cases.size(), 20u);
   EXPECT_EQ(dcp.plan.parameters, (std::vector<std::string>{"containment", "vehicle.speed"}));
+  // Its time-step check: the same cases at four steps; those at the base's
+  // 0.0625 ms are the containment sweep's own, scenario for scenario.
+  const PreparedSweep steps = prepare_sweep(load_sweep(dir + "wagon-R400-overspeed-time-step.yaml"));
+  ASSERT_EQ(steps.plan.cases.size(), 80u);
+  EXPECT_EQ(steps.plan.parameters,
+            (std::vector<std::string>{"containment", "simulation.time_step", "vehicle.speed"}));
+  std::vector<std::string> same, own;
+  for (const auto& c : dcp.plan.cases) own.push_back(c.scenario_hash);
+  for (std::size_t k = 0; k < steps.plan.cases.size(); ++k)
+    if (steps.scenarios[k].simulation.time_step == dcp.scenarios[0].simulation.time_step)
+      same.push_back(steps.plan.cases[k].scenario_hash);
+  std::sort(same.begin(), same.end());
+  std::sort(own.begin(), own.end());
+  EXPECT_EQ(same, own);
 }
 
 // DCP walls follow the alignment (issue 17): every box of the outer Type 3
@@ -242,21 +257,28 @@ TEST(CurvedTrack, DcpWallsAreLaidAlongTheCurve) {
 // each DCP type runs through with every state finite and no mechanical
 // energy gained above 1 % in any 1 ms sample; the walls it strikes carry
 // an anchorage load (the design load) on the side it left by: outwards,
-// to the right of a left-hand curve.
+// to the right of a left-hand curve. At the step where the outcome is
+// converged (0.0625 ms, docs/alignment.md) the Type 1 wall between the
+// rails is left behind by the lifted inner wheels, and the Type 3 wall
+// outside holds the car by its bogie frames: its wheels stay on the rails.
 TEST(CurvedTrack, OverSpeedDerailmentsOntoDcpsStayBounded) {
   for (const char* file : {"wagon-R400-overspeed-dcp1.yaml", "wagon-R400-overspeed-dcp3.yaml"}) {
     SCOPED_TRACE(file);
     const Scenario s = test::load(file);
     World w(s);
-    test::expect_bounded_derailment(w, s.simulation.duration);
+    test::expect_bounded_run(w, s.simulation.duration);
     double left = 0, right = 0;
     for (const LoadCell& cell : w.load_cells()) {
       EXPECT_GE(cell.x0, s.containment[0].start - 1e-9);
       (cell.wall == "dcp_1.left" ? left : right) = std::max(cell.wall == "dcp_1.left" ? left : right, cell.peak);
     }
     EXPECT_GT(right, 10e3);  // [N]
+    EXPECT_EQ(test::derailed(w), s.containment[0].type == 1);
     if (s.containment[0].type == 3) {
       EXPECT_LT(left, right);
+      // Held: every wheelset within 0.15 m of the centre line at the end.
+      for (const BodyId ws : w.bodies_with_role(BodyRole::Wheelset))
+        EXPECT_LT(std::abs(w.track_point(w.state(ws).position).offset), 0.15);
     }
   }
 }

@@ -73,16 +73,24 @@ inline EnergyRise worst_energy_rise(World& w, double until) {
 // A derailing run to its end (must-holds of the derailment scenarios):
 // no 1 ms sample gains more than 1 % of the mechanical energy, a wheel
 // leaves its rail, and every body's state stays finite.
-inline void expect_bounded_derailment(World& w, double until) {
+inline void expect_bounded_run(World& w, double until) {
   const EnergyRise rise = worst_energy_rise(w, until);
   EXPECT_LT(rise.worst, 0.01) << "at t = " << rise.time << " s";
-  bool derailed = false;
-  for (const Event& e : w.events()) derailed = derailed || e.type == "derailment";
-  EXPECT_TRUE(derailed);
   for (const BodyInfo& b : w.bodies()) {
     const BodyState st = w.state({int(&b - w.bodies().data())});
     EXPECT_TRUE(std::isfinite(st.position.norm()) && std::isfinite(st.velocity.norm())) << b.name;
   }
+}
+
+inline bool derailed(const World& w) {
+  for (const Event& e : w.events())
+    if (e.type == "derailment") return true;
+  return false;
+}
+
+inline void expect_bounded_derailment(World& w, double until) {
+  expect_bounded_run(w, until);
+  EXPECT_TRUE(derailed(w));
 }
 
 // Each bogie's four wheels carry what rests on it within 2 %, and all
