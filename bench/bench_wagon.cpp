@@ -136,9 +136,8 @@ void train_scale(int repeat) {
   }
 }
 
-}  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::vector<std::string> paths;
   int repeat = 3;
   bool scale = false, trains = false;
@@ -167,4 +166,20 @@ int main(int argc, char** argv) {
   for (size_t i = 1; i < rtf.size(); ++i)
     std::printf("real-time factor of %s / %s: %.2f\n", paths[i].c_str(), paths[0].c_str(), rtf[i] / rtf[0]);
   return 0;
+}
+
+}  // namespace
+
+// Exit codes as derail's: 2 bad input, 3 the simulation became unstable (a
+// run that did not complete has no real-time factor to give).
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const derail::ScenarioError& e) {
+    std::fprintf(stderr, "derail_bench: %s\n", e.what());
+    return 2;
+  } catch (const derail::InstabilityError& e) {
+    std::fprintf(stderr, "derail_bench: simulation became unstable: %s (shorten --duration)\n", e.what());
+    return 3;
+  }
 }
