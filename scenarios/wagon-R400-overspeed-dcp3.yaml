@@ -8,7 +8,7 @@
 # its inner (left) wheels lifting first. With this Type 3 wall the car,
 # leaning out, comes onto the wall by its bogie frames' corners at 2.9 s
 # and is held there: its outer wheels ride on their flanges, its inner
-# wheels lifted (by some 0.28 m: an overturning the wall holds), and no
+# wheels lifted (by up to 0.31 m: an overturning the wall holds), and no
 # wheel falls off its rail (at the converged step below; at the 0.5 ms
 # default it rolls over the wall). One of two scenarios that differ only
 # in `containment`: wagon-R400-overspeed-dcp1 and -dcp3.

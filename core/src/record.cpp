@@ -131,6 +131,7 @@ void TimeSeriesRecorder::sample(const World& world) {
       maxima_.wheel_lateral_force.offer(std::abs(w.lateral_force), t, wheel);
       if (w.vertical_force > 0)
         maxima_.derailment_quotient.offer(std::abs(w.lateral_force) / w.vertical_force, t, wheel);
+      if (std::isfinite(w.min_gap)) maxima_.wheel_lift.offer(std::max(0.0, w.min_gap), t, wheel);
     }
   }
   for (const SeatState& s : world.seats()) {

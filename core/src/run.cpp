@@ -356,6 +356,7 @@ std::string summary_json(const Scenario& sc, const RunResult& r) {
   peak_json(j, "wheel_normal_force", m.wheel_normal_force);
   peak_json(j, "wheel_lateral_force", m.wheel_lateral_force);
   peak_json(j, "derailment_quotient", m.derailment_quotient);
+  peak_json(j, "wheel_lift", m.wheel_lift);
   peak_json(j, "primary_compression", m.primary_compression);
   peak_json(j, "body_vertical_acceleration", m.body_vertical_acceleration);
   peak_json(j, "body_lateral_acceleration", m.body_lateral_acceleration);
@@ -482,6 +483,7 @@ void print_summary(std::ostream& out, const Scenario& sc, const RunResult& r) {
   line("max wheel normal force", m.wheel_normal_force, 1e-3, "kN");
   line("max wheel lateral force", m.wheel_lateral_force, 1e-3, "kN");
   line("max derailment quotient L/V", m.derailment_quotient, 1, "");
+  line("max wheel lift over its rail", m.wheel_lift, 1e3, "mm");
   line("max primary compression", m.primary_compression, 1e3, "mm");
   line("max body vertical acceleration", m.body_vertical_acceleration, 1 / 9.80665, "g");
   line("max body lateral acceleration", m.body_lateral_acceleration, 1 / 9.80665, "g");

@@ -21,6 +21,7 @@ struct Outcome {
   double max_wheelset_y = 0;   // [m] largest |y| of any wheelset
   double max_body_y = 0;       // [m] largest |y| of the body's front, centre or rear
   double peak_cell_force = 0;  // [N] over every load cell
+  double wheel_lift = 0;       // [m] largest height of a wheel over its rail
   int dcp_contacts = 0;
 };
 
@@ -40,6 +41,7 @@ Outcome run_wagon(const std::string& file, const std::string& duration, const st
   }
   for (const LoadCell& c : r.load_cells) out.peak_cell_force = std::max(out.peak_cell_force, c.peak);
   for (const Event& e : r.events) out.dcp_contacts += e.type == "dcp_contact";
+  out.wheel_lift = r.maxima.wheel_lift.value;
   return out;
 }
 
@@ -49,6 +51,10 @@ TEST(Containment, EachDcpTypeKeepsTheDerailedWagonCloserToTheTrack) {
   // a wheelset displaced 0.815 - 0.7175 = 0.1 m has left its rail.
   EXPECT_GT(none.max_wheelset_y, 0.5);
   EXPECT_EQ(none.dcp_contacts, 0);
+  // On its way off, a wheel rolls up over its rail higher than its 28 mm
+  // flange (summary.json wheel_lift); running on the rails, none lifts.
+  EXPECT_GT(none.wheel_lift, 0.028);
+  EXPECT_EQ(run_wagon("wagon-52kmh-straight.yaml", "1 s").wheel_lift, 0.0);
   // With one, every wheelset stays at less than half that. The wheel-
   // guiding walls (types 1, 2) hold the wheelsets where their geometry says
   // (scenario comments): the wall's face minus the guided part's reach,

@@ -276,9 +276,15 @@ TEST(CurvedTrack, OverSpeedDerailmentsOntoDcpsStayBounded) {
     EXPECT_EQ(test::derailed(w), s.containment[0].type == 1);
     if (s.containment[0].type == 3) {
       EXPECT_LT(left, right);
-      // Held: every wheelset within 0.15 m of the centre line at the end.
+      // Held: every wheelset within 0.15 m of the centre line at the end,
+      // its inner (left) wheel over its rail and lifted higher than its
+      // 28 mm flange: an overturning held by the wall.
       for (const BodyId ws : w.bodies_with_role(BodyRole::Wheelset))
         EXPECT_LT(std::abs(w.track_point(w.state(ws).position).offset), 0.15);
+      for (const WheelsetContact& c : w.wheel_contacts()) {
+        EXPECT_TRUE(std::isfinite(c.wheel[0].min_gap));
+        EXPECT_GT(c.wheel[0].min_gap, 0.028);
+      }
     }
   }
 }

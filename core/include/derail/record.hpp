@@ -45,6 +45,9 @@ struct RunMaxima {
   Peak wheel_normal_force;              // [N]
   Peak wheel_lateral_force;             // [N] |force.y| on one wheel
   Peak derailment_quotient;             // L/V = |Fy|/Fz of one wheel with Fz > 0
+  // [m] a wheel's height above its rail head while over it (the smallest
+  // vertical gap; beyond the flange height the rail no longer guides it)
+  Peak wheel_lift;
   Peak primary_compression;             // [m]
   Peak body_vertical_acceleration;      // [m/s^2] |a_z| of the car body (or frame of a lone bogie)
   Peak body_lateral_acceleration;       // [m/s^2] |a_y|
