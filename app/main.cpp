@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -28,6 +29,7 @@
 #include "derail/run.hpp"
 #include "derail/scenario_load.hpp"
 #include "derail/stability.hpp"
+#include "derail/step_check.hpp"
 #include "derail/units.hpp"
 
 namespace {
@@ -74,6 +76,13 @@ commands:
         there 3 s, then decelerated by A (default 1 m/s^2) to the --to speed;
         the critical speed is where the hunting dies out. Writes the run into
         DIR (no frames) with DIR/stability.csv and DIR/stability.png.
+  step-check SCENARIO --out DIR [--halvings N] [--force] [--set KEY=VALUE]... [--quiet] [LIMITS]
+        run the scenario (no frames) at its time step and at N (default 2)
+        successive halvings, into DIR/dt-<step>/, and compare what a design
+        reads (contained, derailed, DCP struck, first wheel off, DCP design
+        load, lateral deviation, every instrument peak): prints a table,
+        writes DIR/step-check.csv, and exits 4 if an outcome differs between
+        steps (docs/outputs.md, "Time-step check").
   sweep SWEEP --out DIR [--jobs N] [--shard I/N] [--force] [--no-plot] [--stop-after K] [--quiet]
         run every case of a parameter sweep (docs/sweeps.md), each in its own
         world, on N threads: DIR/cases/NNNN/ (a run each, no frames),
@@ -101,7 +110,8 @@ RENDER options:
   --msaa N        N samples per pixel of anti-aliasing (default 1: none)
   --gl osmesa|egl the OpenGL backend (default $DERAIL_GL, else %GL%)
 exit codes: 0 ok, 1 failure, 2 bad input, 3 simulation became unstable,
-  4 (check) an expect: limit not met, 130 stopped by SIGINT, 143 by SIGTERM.
+  4 (check) an expect: limit not met, (step-check) an outcome differs between
+  steps, 130 stopped by SIGINT, 143 by SIGTERM.
 )";
 
 // The usage text with the default limits filled in.
@@ -140,6 +150,7 @@ struct Args {
   int msaa = 1;                      // --msaa
   // Stability: the ramp-down's quantities, as written.
   std::string from, to, deceleration, offset;
+  int halvings = 2;  // step-check
 };
 
 class UsageError : public std::runtime_error {
@@ -191,6 +202,10 @@ Args parse_args(int argc, char** argv) {
     else if (s == "--to") a.to = next();
     else if (s == "--deceleration") a.deceleration = next();
     else if (s == "--offset") a.offset = next();
+    else if (s == "--halvings") {
+      a.halvings = int(count());
+      if (a.halvings > 6) throw UsageError("--halvings: at most 6 (the last run's step is 1/64 of the scenario's)");
+    }
     else if (s == "--force") a.force = true;
     else if (s == "--quiet") a.quiet = true;
     else if (s == "--set") a.overrides.push_back(derail::parse_override(next()));
@@ -405,6 +420,85 @@ int cmd_stability(const Args& a) {
   return kOk;
 }
 
+// The step as a directory name: dt-0.25ms.
+std::string step_dir_name(double step) {
+  std::string s = "dt-";
+  derail::append_number(s, step * 1e3);
+  return s + "ms";
+}
+
+int cmd_step_check(const Args& a) {
+  if (a.positional.size() != 1) throw UsageError("step-check takes one SCENARIO");
+  if (a.out.empty()) throw UsageError("step-check needs --out DIR");
+  const derail::Scenario base = derail::load_scenario(a.positional[0], a.overrides, a.limits);
+  const std::vector<double> steps = derail::halved_steps(base.simulation.time_step, a.halvings);
+  // Every step's scenario validated (the step count against --max-steps)
+  // before anything runs or is written.
+  std::vector<derail::Scenario> scenarios;
+  for (const double dt : steps) {
+    std::vector<derail::Override> o = a.overrides;
+    std::string step;
+    derail::append_number(step, dt);
+    o.push_back({"simulation.time_step", step + " s"});
+    o.push_back({"cameras", "[]"});
+    scenarios.push_back(derail::load_scenario(a.positional[0], o, a.limits));
+  }
+  const std::filesystem::path dir(a.out);
+  if (std::filesystem::exists(dir) && !a.force)
+    throw derail::OutputError(dir.string() + " exists (use --force to replace derail's files in it)");
+  std::filesystem::create_directories(dir);
+  install_stop_handlers();
+  std::vector<derail::RunResult> runs;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    derail::RunOptions o;
+    o.out_dir = (dir / step_dir_name(steps[i])).string();
+    o.force = true;
+    o.progress = !a.quiet && isatty(STDERR_FILENO);
+    o.stop = &g_stop;
+    runs.push_back(derail::run_scenario(scenarios[i], o));
+    if (runs.back().status == "interrupted") {
+      std::cerr << "derail: " << runs.back().message << " (no step-check.csv written)\n";
+      return kSignalBase + g_stop.load();
+    }
+  }
+  const derail::StepCheck check = derail::compare_steps(steps, runs);
+  {
+    std::ofstream f(dir / "step-check.csv", std::ios::binary);
+    f << derail::step_check_csv(check);
+    if (!f.flush()) throw std::runtime_error("cannot write " + (dir / "step-check.csv").string());
+  }
+  if (!a.quiet) {
+    std::cout << "derail step-check: " << base.name << "\n";
+    std::printf("  %-34s", "time step");
+    for (const double dt : steps) std::printf(" %12s", (step_dir_name(dt).substr(3)).c_str());
+    std::printf("  %-22s %s\n", "change per halving", "verdict");
+    std::printf("  %-34s", "status");
+    for (const std::string& s : check.statuses) std::printf(" %12s", s.c_str());
+    std::printf("\n");
+    for (const derail::StepFigure& f : check.figures) {
+      const std::string label = f.unit.empty() ? f.name : f.name + " [" + (f.unit == "N" ? "kN" : f.unit) + "]";
+      std::printf("  %-34s", label.c_str());
+      for (const double v : f.values) {
+        if (f.outcome) std::printf(" %12s", v != 0 ? "yes" : "no");
+        else if (std::isnan(v)) std::printf(" %12s", "-");
+        else std::printf(" %12.4g", f.unit == "N" ? v / 1e3 : v);
+      }
+      std::string changes;
+      for (const double c : f.changes) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%s%+.1f %%", changes.empty() ? "" : " / ", 100 * c);
+        changes += buf;
+      }
+      std::printf("  %-22s %s\n", changes.c_str(), f.verdict.c_str());
+    }
+    std::cout << (check.outcomes_agree()
+                      ? "  every outcome the same at every step\n"
+                      : "  OUTCOME DIFFERS between steps: the scenario's answer is not converged in the step\n");
+    std::cout << "  " << (dir / "step-check.csv").string() << "\n";
+  }
+  return check.outcomes_agree() ? kOk : kExpectFailed;
+}
+
 int cmd_render(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("render takes one RUN_DIR");
   if (!a.out.empty()) throw UsageError("render writes into RUN_DIR/frames (no --out)");
@@ -524,6 +618,7 @@ int main(int argc, char** argv) {
     if (a.command == "plot") return cmd_plot(a);
     if (a.command == "validate") return cmd_validate(a);
     if (a.command == "stability") return cmd_stability(a);
+    if (a.command == "step-check") return cmd_step_check(a);
     if (a.command == "help" || a.command == "--help" || a.command == "-h") {
       std::cout << usage();
       return kOk;

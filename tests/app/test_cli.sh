@@ -107,5 +107,24 @@ check "stability ramp-up writes nothing" test ! -e "$tmp/stab-bad"
 check "stability refuses a speed in kg (exit 2)" test $? -eq 2
 check "stability names the option" grep -q "^derail: --from '300 kg': " "$tmp/err"
 
+# step-check: the derailing wagon's first 0.5 s at 0.5 and 0.25 ms (one
+# halving): a run per step, the comparison, and the same outcomes (exit 0).
+dcp1="$src/scenarios/wagon-52kmh-dcp1.yaml"
+"$derail" step-check "$dcp1" --out "$tmp/steps" --halvings 1 --set "simulation.duration=0.5 s" > "$tmp/stdout" 2> "$tmp/err"
+check "step-check exits 0 when the outcomes agree" test $? -eq 0
+check "step-check runs each step" test -s "$tmp/steps/dt-0.5ms/summary.json" -a -s "$tmp/steps/dt-0.25ms/summary.json"
+check "step-check renders no frames" test ! -e "$tmp/steps/dt-0.5ms/frames"
+check "step-check writes step-check.csv" grep -q "^figure,unit,dt_0.5ms,dt_0.25ms,change_1,verdict$" "$tmp/steps/step-check.csv"
+check "step-check compares the derailment" grep -q "^derailed,,1,1,,same$" "$tmp/steps/step-check.csv"
+check "step-check says the outcomes agree" grep -q "every outcome the same at every step" "$tmp/stdout"
+"$derail" step-check "$dcp1" --out "$tmp/steps" --halvings 1 --set "simulation.duration=0.5 s" 2> "$tmp/err"
+check "step-check refuses an existing DIR without --force (exit 2)" test $? -eq 2
+"$derail" step-check "$dcp1" --out "$tmp/steps-bad" --halvings 7 2> "$tmp/err"
+check "step-check refuses 7 halvings (exit 2)" test $? -eq 2
+check "step-check names --halvings" grep -q "^derail: --halvings: at most 6" "$tmp/err"
+"$derail" step-check "$dcp1" --out "$tmp/steps-bad" --halvings 3 --max-steps 5000 --set "simulation.duration=0.5 s" 2> "$tmp/err"
+check "step-check validates every step's run first (exit 2)" test $? -eq 2
+check "step-check's refused run writes nothing" test ! -e "$tmp/steps-bad"
+
 echo "$passes passed, $failures failed"
 test "$failures" -eq 0

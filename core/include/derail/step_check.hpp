@@ -1,0 +1,56 @@
+// The time-step check (`derail step-check`): one scenario run at its time
+// step and at successive halvings, and whether what a designer reads from
+// it (containment, derailment, the DCP design load, the peaks) stays the
+// same. Fixed-step integration carries an error that shrinks with the
+// step; near a tipping point, or where a wall just holds a vehicle, it can
+// decide the outcome (docs/alignment.md, "Over-speed onto DCPs"): this is
+// how a user finds that out for a scenario of their own.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "derail/run.hpp"
+
+namespace derail {
+
+// The bounds on a numeric figure's relative change per halving (issue 14's
+// convergence bounds): 10 % for the first halving, 5 % for each next one.
+constexpr double kFirstHalvingBound = 0.10;
+constexpr double kNextHalvingBound = 0.05;
+
+struct StepFigure {
+  std::string name;   // "contained", "dcp_design_load", "body.butterworth-40Hz.y", ...
+  std::string unit;   // "" (a yes/no or a count), "s", "N", "m", "g"
+  bool outcome = false;        // a yes (1) / no (0) figure: it must be the same at every step
+  std::vector<double> values;  // per step; NaN where the run has none (no wheel came off)
+  std::vector<double> changes; // per halving, relative (numeric figures with a value at every step)
+  // "same" / "differs" (outcomes); "converged" (every change within its
+  // bound), "moves" (not), "differs" (a value at some steps only), "-"
+  // (none at any step).
+  std::string verdict;
+};
+
+struct StepCheck {
+  std::vector<double> steps;          // [s] the scenario's first, then halved
+  std::vector<std::string> statuses;  // per step: the run's status
+  std::vector<StepFigure> figures;
+  // Every run completed and every outcome figure is the same at every step.
+  bool outcomes_agree() const;
+};
+
+// The steps of a check: `step`, step / 2, ... (`halvings` + 1 of them).
+std::vector<double> halved_steps(double step, int halvings);
+
+// Compares the runs of one scenario at `steps` (runs[i] at steps[i]): the
+// outcomes (contained, derailed, a DCP struck, an anchorage yielded, a
+// sleeper broken) and the figures (first wheel off, DCP design load,
+// largest lateral deviation, wheel lift, sleepers broken, every instrument
+// metric). A figure one run lacks (an instrument) is NaN there.
+StepCheck compare_steps(const std::vector<double>& steps, const std::vector<RunResult>& runs);
+
+// step-check.csv: figure, unit, a value per step (dt_<step in ms>), a
+// change per halving, verdict; numbers in shortest round-trip form.
+std::string step_check_csv(const StepCheck& check);
+
+}  // namespace derail
