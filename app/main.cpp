@@ -81,8 +81,9 @@ commands:
         successive halvings, into DIR/dt-<step>/, and compare what a design
         reads (contained, derailed, DCP struck, first wheel off, DCP design
         load, lateral deviation, every instrument peak): prints a table,
-        writes DIR/step-check.csv, and exits 4 if an outcome differs between
-        steps (docs/outputs.md, "Time-step check").
+        writes DIR/step-check.csv, and exits 4 if the answer (contained,
+        derailed, a DCP struck) differs between steps (docs/outputs.md,
+        "Time-step check").
   sweep SWEEP --out DIR [--jobs N] [--shard I/N] [--force] [--no-plot] [--stop-after K] [--quiet]
         run every case of a parameter sweep (docs/sweeps.md), each in its own
         world, on N threads: DIR/cases/NNNN/ (a run each, no frames),
@@ -491,9 +492,13 @@ int cmd_step_check(const Args& a) {
       }
       std::printf("  %-22s %s\n", changes.c_str(), f.verdict.c_str());
     }
-    std::cout << (check.outcomes_agree()
-                      ? "  every outcome the same at every step\n"
-                      : "  OUTCOME DIFFERS between steps: the scenario's answer is not converged in the step\n");
+    if (!check.outcomes_agree())
+      std::cout << "  OUTCOME DIFFERS between steps: the scenario's answer is not converged in the step\n";
+    else if (!check.thresholds_agree())
+      std::cout << "  the answer (contained, derailed, a DCP struck) is the same at every step; an anchorage's\n"
+                   "  yield or a sleeper's break is not: a peak near its strength, which one run samples\n";
+    else
+      std::cout << "  every outcome the same at every step\n";
     std::cout << "  " << (dir / "step-check.csv").string() << "\n";
   }
   return check.outcomes_agree() ? kOk : kExpectFailed;

@@ -17,14 +17,18 @@ bool has_event(const RunResult& r, const char* type) {
 // The figures of one run, in a fixed order, by name.
 std::vector<StepFigure> figures_of(const RunResult& r) {
   std::vector<StepFigure> out;
-  auto outcome = [&out](const char* name, bool yes) { out.push_back({name, "", true, {yes ? 1.0 : 0.0}, {}, ""}); };
-  auto figure = [&out](std::string name, const char* unit, double v) { out.push_back({std::move(name), unit, false, {v}, {}, ""}); };
-  outcome("contained", r.maxima.contained());
-  outcome("derailed", has_event(r, "derailment"));
-  outcome("dcp_struck", has_event(r, "dcp_contact"));
-  outcome("anchorage_yielded",
+  auto outcome = [&out](const char* name, bool answer, bool yes) {
+    out.push_back({name, "", true, answer, {yes ? 1.0 : 0.0}, {}, ""});
+  };
+  auto figure = [&out](std::string name, const char* unit, double v) {
+    out.push_back({std::move(name), unit, false, false, {v}, {}, ""});
+  };
+  outcome("contained", true, r.maxima.contained());
+  outcome("derailed", true, has_event(r, "derailment"));
+  outcome("dcp_struck", true, has_event(r, "dcp_contact"));
+  outcome("anchorage_yielded", false,
           std::any_of(r.load_cells.begin(), r.load_cells.end(), [](const LoadCell& c) { return c.yielded; }));
-  outcome("sleeper_broken", r.sleepers_broken > 0);
+  outcome("sleeper_broken", false, r.sleepers_broken > 0);
   double off = kNone;
   for (const Event& e : r.events)
     if (e.type == "derailment") {
@@ -75,8 +79,14 @@ bool StepCheck::outcomes_agree() const {
   for (const std::string& s : statuses)
     if (s != "completed") return false;
   for (const StepFigure& f : figures)
-    if (f.outcome && f.verdict != "same") return false;
+    if (f.answer && f.verdict != "same") return false;
   return true;
+}
+
+bool StepCheck::thresholds_agree() const {
+  for (const StepFigure& f : figures)
+    if (f.outcome && f.verdict != "same") return false;
+  return outcomes_agree();
 }
 
 std::vector<double> halved_steps(double step, int halvings) {
@@ -97,7 +107,7 @@ StepCheck compare_steps(const std::vector<double>& steps, const std::vector<RunR
   for (const auto& figs : per_run)
     for (const StepFigure& f : figs)
       if (std::none_of(check.figures.begin(), check.figures.end(), [&](const StepFigure& g) { return g.name == f.name; }))
-        check.figures.push_back({f.name, f.unit, f.outcome, {}, {}, ""});
+        check.figures.push_back({f.name, f.unit, f.outcome, f.answer, {}, {}, ""});
   for (StepFigure& f : check.figures) {
     for (const auto& figs : per_run) {
       const auto it = std::find_if(figs.begin(), figs.end(), [&](const StepFigure& g) { return g.name == f.name; });

@@ -54,6 +54,8 @@ TEST(StepCheck, AnOutcomeThatFlipsIsNotConverged) {
   EXPECT_EQ(figure(c, "contained").verdict, "differs");
   EXPECT_EQ(figure(c, "derailed").verdict, "differs");
   EXPECT_EQ(figure(c, "dcp_struck").verdict, "same");
+  EXPECT_TRUE(figure(c, "contained").answer);
+  EXPECT_FALSE(figure(c, "sleeper_broken").answer);
   // A figure some runs lack differs; one with a value at every step is
   // judged by its changes: 70 -> 72 kN is +2.9 %, within 5 %, but the first
   // halving's -77 % is not.
@@ -79,6 +81,13 @@ TEST(StepCheck, FiguresWithinTheBoundsAreConverged) {
   const StepCheck d = derail::compare_steps(
       steps, {made_up(true, 0.24, 100e3, 5.0), made_up(true, 0.24, 109e3, 5.0), made_up(true, 0.24, 109e3 * 1.06, 5.0)});
   EXPECT_EQ(figure(d, "dcp_design_load").verdict, "moves");
+  // A sleeper broken at one step only: the answer agrees, the thresholds not.
+  std::vector<RunResult> broken = {made_up(true, 0.24, 100e3, 5.0), made_up(true, 0.24, 100e3, 5.0)};
+  broken[1].sleepers_broken = 1;
+  const StepCheck b = derail::compare_steps(derail::halved_steps(5e-4, 1), broken);
+  EXPECT_TRUE(b.outcomes_agree());
+  EXPECT_FALSE(b.thresholds_agree());
+  EXPECT_EQ(figure(b, "sleeper_broken").verdict, "differs");
   // An unstable run is no agreement, whatever its figures.
   std::vector<RunResult> runs = {made_up(true, 0.24, 100e3, 5.0), made_up(true, 0.24, 100e3, 5.0)};
   runs[1].status = "unstable";

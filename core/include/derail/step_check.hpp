@@ -22,7 +22,12 @@ constexpr double kNextHalvingBound = 0.05;
 struct StepFigure {
   std::string name;   // "contained", "dcp_design_load", "body.butterworth-40Hz.y", ...
   std::string unit;   // "" (a yes/no or a count), "s", "N", "m", "g"
-  bool outcome = false;        // a yes (1) / no (0) figure: it must be the same at every step
+  bool outcome = false;        // a yes (1) / no (0) figure
+  // An outcome that is the scenario's answer (contained, derailed, a DCP
+  // struck): it must be the same at every step. The others (an anchorage
+  // yielded, a sleeper broken) are a peak past a strength, and flip with
+  // the sample when the peak is near it.
+  bool answer = false;
   std::vector<double> values;  // per step; NaN where the run has none (no wheel came off)
   std::vector<double> changes; // per halving, relative (numeric figures with a value at every step)
   // "same" / "differs" (outcomes); "converged" (every change within its
@@ -35,8 +40,10 @@ struct StepCheck {
   std::vector<double> steps;          // [s] the scenario's first, then halved
   std::vector<std::string> statuses;  // per step: the run's status
   std::vector<StepFigure> figures;
-  // Every run completed and every outcome figure is the same at every step.
+  // Every run completed and every answer outcome is the same at every step.
   bool outcomes_agree() const;
+  // ... and so is every other outcome.
+  bool thresholds_agree() const;
 };
 
 // The steps of a check: `step`, step / 2, ... (`halvings` + 1 of them).
