@@ -14,6 +14,7 @@
 #include <iomanip>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <filesystem>
@@ -76,9 +77,10 @@ commands:
         there 3 s, then decelerated by A (default 1 m/s^2) to the --to speed;
         the critical speed is where the hunting dies out. Writes the run into
         DIR (no frames) with DIR/stability.csv and DIR/stability.png.
-  step-check SCENARIO --out DIR [--halvings N] [--force] [--set KEY=VALUE]... [--quiet] [LIMITS]
+  step-check SCENARIO --out DIR [--halvings N] [--jobs J] [--force] [--set KEY=VALUE]... [--quiet] [LIMITS]
         run the scenario (no frames) at its time step and at N (default 2)
-        successive halvings, into DIR/dt-<step>/, and compare what a design
+        successive halvings (J runs at once, default 1), into DIR/dt-<step>/,
+        and compare what a design
         reads (contained, derailed, DCP struck, first wheel off, DCP design
         load, lateral deviation, every instrument peak): prints a table,
         writes DIR/step-check.csv, and exits 4 if the answer (contained,
@@ -152,6 +154,7 @@ struct Args {
   // Stability: the ramp-down's quantities, as written.
   std::string from, to, deceleration, offset;
   int halvings = 2;  // step-check
+  int jobs = 1;      // step-check: runs at once
 };
 
 class UsageError : public std::runtime_error {
@@ -203,6 +206,7 @@ Args parse_args(int argc, char** argv) {
     else if (s == "--to") a.to = next();
     else if (s == "--deceleration") a.deceleration = next();
     else if (s == "--offset") a.offset = next();
+    else if (s == "--jobs") a.jobs = int(std::min(count(), 64L));
     else if (s == "--halvings") {
       a.halvings = int(count());
       if (a.halvings > 6) throw UsageError("--halvings: at most 6 (the last run's step is 1/64 of the scenario's)");
@@ -449,19 +453,30 @@ int cmd_step_check(const Args& a) {
     throw derail::OutputError(dir.string() + " exists (use --force to replace derail's files in it)");
   std::filesystem::create_directories(dir);
   install_stop_handlers();
-  std::vector<derail::RunResult> runs;
-  for (std::size_t i = 0; i < steps.size(); ++i) {
-    derail::RunOptions o;
-    o.out_dir = (dir / step_dir_name(steps[i])).string();
-    o.force = true;
-    o.progress = !a.quiet && isatty(STDERR_FILENO);
-    o.stop = &g_stop;
-    runs.push_back(derail::run_scenario(scenarios[i], o));
-    if (runs.back().status == "interrupted") {
-      std::cerr << "derail: " << runs.back().message << " (no step-check.csv written)\n";
+  // Each step's run in its own World, the smallest step (the longest run)
+  // first, on --jobs threads; the results do not depend on the threads.
+  std::vector<derail::RunResult> runs(steps.size());
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < steps.size();) {
+      const std::size_t i = steps.size() - 1 - k;
+      derail::RunOptions o;
+      o.out_dir = (dir / step_dir_name(steps[i])).string();
+      o.force = true;
+      o.progress = a.jobs == 1 && !a.quiet && isatty(STDERR_FILENO);
+      o.stop = &g_stop;
+      runs[i] = derail::run_scenario(scenarios[i], o);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 1; j < std::min<int>(a.jobs, int(steps.size())); ++j) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  for (const derail::RunResult& r : runs)
+    if (r.status == "interrupted") {
+      std::cerr << "derail: " << r.message << " (no step-check.csv written)\n";
       return kSignalBase + g_stop.load();
     }
-  }
   const derail::StepCheck check = derail::compare_steps(steps, runs);
   {
     std::ofstream f(dir / "step-check.csv", std::ios::binary);

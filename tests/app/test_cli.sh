@@ -119,6 +119,9 @@ check "step-check compares the derailment" grep -q "^derailed,,1,1,,same$" "$tmp
 check "step-check says the outcomes agree" grep -q "every outcome the same at every step" "$tmp/stdout"
 "$derail" step-check "$dcp1" --out "$tmp/steps" --halvings 1 --set "simulation.duration=0.5 s" 2> "$tmp/err"
 check "step-check refuses an existing DIR without --force (exit 2)" test $? -eq 2
+"$derail" step-check "$dcp1" --out "$tmp/steps-2" --halvings 1 --jobs 2 --set "simulation.duration=0.5 s" --quiet
+check "step-check --jobs 2 exits 0" test $? -eq 0
+check "step-check --jobs 2 gives the same bytes" cmp -s "$tmp/steps/step-check.csv" "$tmp/steps-2/step-check.csv"
 "$derail" step-check "$dcp1" --out "$tmp/steps-bad" --halvings 7 2> "$tmp/err"
 check "step-check refuses 7 halvings (exit 2)" test $? -eq 2
 check "step-check names --halvings" grep -q "^derail: --halvings: at most 6" "$tmp/err"
