@@ -6,6 +6,7 @@
 #include <atomic>
 #include <charconv>
 #include <cmath>
+#include <exception>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -113,7 +114,7 @@ RENDER options:
   --msaa N        N samples per pixel of anti-aliasing (default 1: none)
   --gl osmesa|egl the OpenGL backend (default $DERAIL_GL, else %GL%)
 exit codes: 0 ok, 1 failure, 2 bad input, 3 simulation became unstable,
-  4 (check) an expect: limit not met, (step-check) an outcome differs between
+  4 (check) an expect: limit not met, (step-check) the answer differs between
   steps, 130 stopped by SIGINT, 143 by SIGTERM.
 )";
 
@@ -456,6 +457,7 @@ int cmd_step_check(const Args& a) {
   // Each step's run in its own World, the smallest step (the longest run)
   // first, on --jobs threads; the results do not depend on the threads.
   std::vector<derail::RunResult> runs(steps.size());
+  std::vector<std::exception_ptr> errors(steps.size());  // a run's failure, rethrown here
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t k; (k = next++) < steps.size();) {
@@ -465,13 +467,19 @@ int cmd_step_check(const Args& a) {
       o.force = true;
       o.progress = a.jobs == 1 && !a.quiet && isatty(STDERR_FILENO);
       o.stop = &g_stop;
-      runs[i] = derail::run_scenario(scenarios[i], o);
+      try {
+        runs[i] = derail::run_scenario(scenarios[i], o);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
     }
   };
   std::vector<std::thread> pool;
   for (int j = 1; j < std::min<int>(a.jobs, int(steps.size())); ++j) pool.emplace_back(worker);
   worker();
   for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
   for (const derail::RunResult& r : runs)
     if (r.status == "interrupted") {
       std::cerr << "derail: " << r.message << " (no step-check.csv written)\n";

@@ -10,6 +10,16 @@ namespace {
 
 constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
 
+// Below these a figure is negligible for a design, and its change is taken
+// relative to them, not to noise: 0.1 g, 1 mm, 1 kN, 1 ms, one sleeper.
+double negligible(const std::string& unit) {
+  if (unit == "g") return 0.1;
+  if (unit == "m") return 1e-3;
+  if (unit == "N") return 1e3;
+  if (unit == "s") return 1e-3;
+  return 1;
+}
+
 bool has_event(const RunResult& r, const char* type) {
   return std::any_of(r.events.begin(), r.events.end(), [type](const Event& e) { return e.type == type; });
 }
@@ -64,9 +74,8 @@ const char* judge(StepFigure& f) {
   if (n_missing > 0) return "differs";
   bool converged = true;
   for (std::size_t i = 0; i + 1 < v.size(); ++i) {
-    // Relative to the coarser step's value; two zeros do not move.
-    const double d = v[i + 1] - v[i];
-    const double c = d == 0 ? 0.0 : d / std::abs(v[i]);
+    // Relative to the coarser step's value, or to the negligible level.
+    const double c = (v[i + 1] - v[i]) / std::max(std::abs(v[i]), negligible(f.unit));
     f.changes.push_back(c);
     converged = converged && std::abs(c) <= (i == 0 ? kFirstHalvingBound : kNextHalvingBound);
   }

@@ -67,6 +67,18 @@ TEST(StepCheck, AnOutcomeThatFlipsIsNotConverged) {
   EXPECT_NEAR(load.changes[1], 2.0 / 70.0, 1e-12);
   EXPECT_EQ(load.verdict, "moves");
   EXPECT_EQ(figure(c, "body.butterworth-40Hz.y").unit, "g");
+  // 1.3 -> 1.31 g is +0.8 %; 90 -> 1.3 g is -98.6 %.
+  EXPECT_NEAR(figure(c, "body.butterworth-40Hz.y").changes[1], 0.01 / 1.3, 1e-12);
+}
+
+TEST(StepCheck, ANegligibleFigureDoesNotMove) {
+  // 0.0001 g doubling, against the 0.1 g below which a peak is negligible.
+  const StepCheck c = derail::compare_steps(derail::halved_steps(5e-4, 1),
+                                            {made_up(true, -1, 0, 1e-4), made_up(true, -1, 0, 2e-4)});
+  const StepFigure& peak = figure(c, "body.butterworth-40Hz.y");
+  EXPECT_NEAR(peak.changes[0], 1e-4 / 0.1, 1e-12);
+  EXPECT_EQ(peak.verdict, "converged");
+  EXPECT_EQ(figure(c, "dcp_design_load").changes[0], 0.0);
 }
 
 TEST(StepCheck, FiguresWithinTheBoundsAreConverged) {

@@ -29,7 +29,10 @@ struct StepFigure {
   // the sample when the peak is near it.
   bool answer = false;
   std::vector<double> values;  // per step; NaN where the run has none (no wheel came off)
-  std::vector<double> changes; // per halving, relative (numeric figures with a value at every step)
+  // Per halving (numeric figures with a value at every step): the change
+  // relative to the coarser step's value, or to a level below which the
+  // figure is negligible (0.1 g, 1 mm, 1 kN, 1 ms, 1), whichever is larger.
+  std::vector<double> changes;
   // "same" / "differs" (outcomes); "converged" (every change within its
   // bound), "moves" (not), "differs" (a value at some steps only), "-"
   // (none at any step).
