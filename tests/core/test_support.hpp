@@ -70,9 +70,9 @@ inline EnergyRise worst_energy_rise(World& w, double until) {
   return r;
 }
 
-// A derailing run to its end (must-holds of the derailment scenarios):
-// no 1 ms sample gains more than 1 % of the mechanical energy, a wheel
-// leaves its rail, and every body's state stays finite.
+// A run to its end (must-holds of the derailment scenarios): no 1 ms
+// sample gains more than 1 % of the mechanical energy, and every body's
+// state stays finite.
 inline void expect_bounded_run(World& w, double until) {
   const EnergyRise rise = worst_energy_rise(w, until);
   EXPECT_LT(rise.worst, 0.01) << "at t = " << rise.time << " s";
@@ -82,12 +82,14 @@ inline void expect_bounded_run(World& w, double until) {
   }
 }
 
+// Whether a wheel left its rail (a "derailment" event).
 inline bool derailed(const World& w) {
   for (const Event& e : w.events())
     if (e.type == "derailment") return true;
   return false;
 }
 
+// ... and a wheel leaves its rail.
 inline void expect_bounded_derailment(World& w, double until) {
   expect_bounded_run(w, until);
   EXPECT_TRUE(derailed(w));
