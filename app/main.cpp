@@ -15,7 +15,6 @@
 #include <iomanip>
 #include <iostream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <filesystem>
@@ -28,6 +27,7 @@
 #include "derail/expect.hpp"
 #include "derail/pose_log.hpp"
 #include "derail/render.hpp"
+#include "derail/parallel_for.hpp"
 #include "derail/run.hpp"
 #include "derail/scenario_load.hpp"
 #include "derail/stability.hpp"
@@ -426,13 +426,6 @@ int cmd_stability(const Args& a) {
   return kOk;
 }
 
-// The step as a directory name: dt-0.25ms.
-std::string step_dir_name(double step) {
-  std::string s = "dt-";
-  derail::append_number(s, step * 1e3);
-  return s + "ms";
-}
-
 int cmd_step_check(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("step-check takes one SCENARIO");
   if (a.out.empty()) throw UsageError("step-check needs --out DIR");
@@ -449,35 +442,32 @@ int cmd_step_check(const Args& a) {
     o.push_back({"cameras", "[]"});
     scenarios.push_back(derail::load_scenario(a.positional[0], o, a.limits));
   }
+  derail::RunOptions top;
+  top.out_dir = a.out;
+  top.force = a.force;
+  derail::prepare_output_dir(top);
   const std::filesystem::path dir(a.out);
-  if (std::filesystem::exists(dir) && !a.force)
-    throw derail::OutputError(dir.string() + " exists (use --force to replace derail's files in it)");
-  std::filesystem::create_directories(dir);
   install_stop_handlers();
   // Each step's run in its own World, the smallest step (the longest run)
   // first, on --jobs threads; the results do not depend on the threads.
   std::vector<derail::RunResult> runs(steps.size());
   std::vector<std::exception_ptr> errors(steps.size());  // a run's failure, rethrown here
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t k; (k = next++) < steps.size();) {
-      const std::size_t i = steps.size() - 1 - k;
-      derail::RunOptions o;
-      o.out_dir = (dir / step_dir_name(steps[i])).string();
-      o.force = true;
-      o.progress = a.jobs == 1 && !a.quiet && isatty(STDERR_FILENO);
-      o.stop = &g_stop;
-      try {
-        runs[i] = derail::run_scenario(scenarios[i], o);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int j = 1; j < std::min<int>(a.jobs, int(steps.size())); ++j) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  derail::parallel_for(
+      steps.size(), a.jobs,
+      [&](std::size_t k) {
+        const std::size_t i = steps.size() - 1 - k;
+        derail::RunOptions o;
+        o.out_dir = (dir / ("dt-" + derail::step_label(steps[i]))).string();
+        o.force = true;
+        o.progress = a.jobs == 1 && !a.quiet && isatty(STDERR_FILENO);
+        o.stop = &g_stop;
+        try {
+          runs[i] = derail::run_scenario(scenarios[i], o);
+        } catch (...) {
+          errors[i] = std::current_exception();
+        }
+      },
+      [] { return true; });
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
   for (const derail::RunResult& r : runs)
@@ -494,7 +484,7 @@ int cmd_step_check(const Args& a) {
   if (!a.quiet) {
     std::cout << "derail step-check: " << base.name << "\n";
     std::printf("  %-34s", "time step");
-    for (const double dt : steps) std::printf(" %12s", (step_dir_name(dt).substr(3)).c_str());
+    for (const double dt : steps) std::printf(" %12s", derail::step_label(dt).c_str());
     std::printf("  %-22s %s\n", "change per halving", "verdict");
     std::printf("  %-34s", "status");
     for (const std::string& s : check.statuses) std::printf(" %12s", s.c_str());

@@ -33,19 +33,14 @@ std::vector<StepFigure> figures_of(const RunResult& r) {
   auto figure = [&out](std::string name, const char* unit, double v) {
     out.push_back({std::move(name), unit, false, false, {v}, {}, ""});
   };
+  const auto off = std::find_if(r.events.begin(), r.events.end(), [](const Event& e) { return e.type == "derailment"; });
   outcome("contained", true, r.maxima.contained());
-  outcome("derailed", true, has_event(r, "derailment"));
+  outcome("derailed", true, off != r.events.end());
   outcome("dcp_struck", true, has_event(r, "dcp_contact"));
   outcome("anchorage_yielded", false,
           std::any_of(r.load_cells.begin(), r.load_cells.end(), [](const LoadCell& c) { return c.yielded; }));
   outcome("sleeper_broken", false, r.sleepers_broken > 0);
-  double off = kNone;
-  for (const Event& e : r.events)
-    if (e.type == "derailment") {
-      off = e.time;
-      break;
-    }
-  figure("first_wheel_off", "s", off);
+  figure("first_wheel_off", "s", off != r.events.end() ? off->time : kNone);
   if (!r.load_cells.empty()) {
     double design = 0;
     for (const LoadCell& c : r.load_cells) design = std::max(design, c.peak);
@@ -98,6 +93,12 @@ bool StepCheck::thresholds_agree() const {
   return outcomes_agree();
 }
 
+std::string step_label(double step) {
+  std::string s;
+  append_number(s, step * 1e3);
+  return s + "ms";
+}
+
 std::vector<double> halved_steps(double step, int halvings) {
   std::vector<double> out{step};
   for (int i = 0; i < halvings; ++i) out.push_back(out.back() / 2);
@@ -129,11 +130,7 @@ StepCheck compare_steps(const std::vector<double>& steps, const std::vector<RunR
 
 std::string step_check_csv(const StepCheck& check) {
   std::string out = "figure,unit";
-  for (const double dt : check.steps) {
-    out += ",dt_";
-    append_number(out, dt * 1e3);
-    out += "ms";
-  }
+  for (const double dt : check.steps) out += ",dt_" + step_label(dt);
   for (std::size_t i = 0; i + 1 < check.steps.size(); ++i) out += ",change_" + std::to_string(i + 1);
   out += ",verdict\n";
   for (const StepFigure& f : check.figures) {

@@ -1,6 +1,7 @@
 #include "derail/sweep.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -9,11 +10,11 @@
 #include <mutex>
 #include <optional>
 #include <sstream>
-#include <thread>
 
 #include <yaml-cpp/yaml.h>
 
 #include "derail/json.hpp"
+#include "derail/parallel_for.hpp"
 #include "derail/record.hpp"
 #include "derail/run.hpp"
 #include "derail/units.hpp"
@@ -486,24 +487,6 @@ std::vector<std::string> split_csv(const std::string& line) {
     start = comma + 1;
   }
   return out;
-}
-
-// Runs work(i) for every i in [0, n) on `jobs` threads, each taking the
-// next index, while keep_going() holds. `work` catches its own exceptions.
-template <class Work, class Go>
-void parallel_for(std::size_t n, int jobs, Work work, Go keep_going) {
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    while (keep_going()) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= n) return;
-      work(i);
-    }
-  };
-  std::vector<std::thread> threads;
-  const int count = std::max(1, std::min(jobs, int(std::min<std::size_t>(n, 1024))));
-  for (int j = 0; j < count; ++j) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
 }
 
 // Case k's scenario: the base with the case's overrides. An override's own

@@ -52,6 +52,10 @@ struct StepCheck {
 // The steps of a check: `step`, step / 2, ... (`halvings` + 1 of them).
 std::vector<double> halved_steps(double step, int halvings);
 
+// A step as the check names it (its run's directory dt-<label>, its CSV
+// column dt_<label>): "0.25ms".
+std::string step_label(double step);
+
 // Compares the runs of one scenario at `steps` (runs[i] at steps[i]): the
 // outcomes (contained, derailed, a DCP struck, an anchorage yielded, a
 // sleeper broken) and the figures (first wheel off, DCP design load,
