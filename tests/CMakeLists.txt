@@ -4,7 +4,8 @@ include(GoogleTest)
 # Unit and physics tests of core/ (one file per concern, mirroring core/src).
 file(GLOB DERAIL_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_executable(derail_core_tests ${DERAIL_CORE_TESTS})
-target_link_libraries(derail_core_tests PRIVATE derail_core GTest::gtest_main)
+# Bullet too: test_face_contact checks the closed-form contact against its GJK and EPA.
+target_link_libraries(derail_core_tests PRIVATE derail_core GTest::gtest_main PkgConfig::BULLET)
 target_compile_definitions(derail_core_tests PRIVATE
   DERAIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DERAIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

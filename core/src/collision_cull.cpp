@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 #include <BulletCollision/BroadphaseCollision/btBroadphaseProxy.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
 #include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
 #include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
 
@@ -60,6 +62,103 @@ bool cylinder_box_apart(double r, double h, const Eigen::Vector3d& centre,
 
 namespace {
 
+// The contact of the cylinder's side on the box's edge `k` (parallel to
+// axis k, where the faces turned towards the cylinder's centre meet), when
+// it certainly is that contact: the common perpendicular of the edge and
+// the cylinder's axis meets the edge within its length, points out of the
+// box between the edge's two faces, and meets the side (not an end disk)
+// of the cylinder, which the edge's rounded point enters no deeper than
+// its distance to the ends. The distance along it is then exact: its plane
+// through the edge supports the box and touches the cylinder's side (apart),
+// and a point of the box lies that deep inside the cylinder (penetrating).
+std::optional<FaceContact> edge_contact(int k, const Eigen::Vector3d& box_core, double box_margin,
+                                        const Eigen::Vector3d& centre, const Eigen::Vector3d& axis, double radius,
+                                        double half_height, double cylinder_margin) {
+  const int i = (k + 1) % 3, j = (k + 2) % 3;
+  Eigen::Vector3d side = Eigen::Vector3d::Zero();
+  side[i] = centre[i] >= 0 ? 1.0 : -1.0;
+  side[j] = centre[j] >= 0 ? 1.0 : -1.0;
+  Eigen::Vector3d mid = Eigen::Vector3d::Zero();  // the edge's middle
+  mid[i] = side[i] * box_core[i];
+  mid[j] = side[j] * box_core[j];
+  // Closest points of the edge's line (mid + t e_k) and the axis (centre + s axis).
+  const Eigen::Vector3d r = mid - centre;
+  const double b = axis[k], d = r[k], e = axis.dot(r);
+  const double denom = 1 - b * b;
+  double t = denom > 1e-12 ? (b * e - d) / denom : -d;  // parallel: across from the centre
+  if (!(std::abs(t) <= box_core[k])) {
+    if (denom > 1e-12) return std::nullopt;
+    t = std::clamp(t, -box_core[k], box_core[k]);
+  }
+  const double s = e + t * b;
+  Eigen::Vector3d on_edge = mid;
+  on_edge[k] += t;
+  const Eigen::Vector3d to_axis = centre + s * axis - on_edge;
+  const double gap = to_axis.norm();
+  if (!(gap > 1e-9)) return std::nullopt;
+  const Eigen::Vector3d n = to_axis / gap;
+  if (n[i] * side[i] < 0 || n[j] * side[j] < 0) return std::nullopt;
+  const double distance = gap - radius - cylinder_margin - box_margin;
+  if (distance >= 0) {
+    if (std::abs(s) > half_height) return std::nullopt;
+  } else {
+    const double radial = gap - box_margin;  // the rounded edge's point from the axis
+    if (radial < 0) return std::nullopt;
+    const double axial = (on_edge + box_margin * n - centre).dot(axis);
+    if (std::abs(axial) > half_height - std::max(0.0, radius - radial)) return std::nullopt;
+  }
+  FaceContact c;
+  c.distance = distance;
+  c.normal = n;
+  c.on_box = on_edge + box_margin * n;
+  return c;
+}
+
+}  // namespace
+
+std::optional<FaceContact> cylinder_box_face_contact(const Eigen::Vector3d& box_core, double box_margin,
+                                                     const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                                                     double radius, double half_height, double cylinder_margin) {
+  for (int i = 0; i < 3; ++i) {
+    // The face turned towards the cylinder's centre, and the cylinder's
+    // point furthest towards it (Bullet's support mapping: an end disk's
+    // rim, the +axis end on a tie; the disk's centre when the face is
+    // parallel to it, where every point of the disk is as deep).
+    const double side = centre[i] >= 0 ? 1.0 : -1.0;
+    Eigen::Vector3d towards = Eigen::Vector3d::Zero();
+    towards[i] = -side;
+    const double along = towards.dot(axis);
+    const Eigen::Vector3d radial = towards - along * axis;
+    const double radial_norm = radial.norm();
+    Eigen::Vector3d p = centre + (along >= 0 ? half_height : -half_height) * axis + cylinder_margin * towards;
+    if (radial_norm > 1e-12) p += radius * radial / radial_norm;
+    // Beyond the box's mid-plane the face is not the way out.
+    if (!(side * p[i] > 0)) continue;
+    const double face = box_core[i] + box_margin;
+    const double distance = side * p[i] - face;
+    // Inside the box by d (d > the margin: inside the core by d - margin),
+    // p is at least d from every other face when it lies that far within
+    // the flat part's edges: every way out is at least d long, and the one
+    // along the normal is d. Apart by g, the face's plane separates the
+    // shapes and p's foot on the flat part is g away.
+    const double inset = std::max(0.0, -distance - box_margin);
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    if (std::abs(p[j]) > box_core[j] - inset || std::abs(p[k]) > box_core[k] - inset) continue;
+    FaceContact c;
+    c.distance = distance;
+    c.normal = Eigen::Vector3d::Zero();
+    c.normal[i] = side;
+    c.on_box = p;
+    c.on_box[i] = side * face;
+    return c;
+  }
+  for (int k = 0; k < 3; ++k)
+    if (auto c = edge_contact(k, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin)) return c;
+  return std::nullopt;
+}
+
+namespace {
+
 // Bullet keeps a contact point while the shapes (margins included) are
 // closer than the manifold's breaking threshold: the smaller of the two
 // objects' shapes' (btCollisionDispatcher::getNewManifold).
@@ -97,9 +196,45 @@ bool apart(const btCollisionObjectWrapper* cyl, const btCollisionObjectWrapper* 
   return cylinder_box_apart(r, h, centre, axes, gap);
 }
 
+// The contact of a cylinder on a box's face in closed form
+// (cylinder_box_face_contact), given to the pair's manifold as GJK's would
+// be: the point within Bullet's distance threshold is added, then the
+// manifold's points refreshed. False when GJK must decide.
+bool add_face_contact(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b, bool a_is_cylinder,
+                      btPersistentManifold* manifold, btManifoldResult* result) {
+  const btCollisionObjectWrapper* cyl = a_is_cylinder ? a : b;
+  const btCollisionObjectWrapper* box = a_is_cylinder ? b : a;
+  if (box->getCollisionShape()->getShapeType() != BOX_SHAPE_PROXYTYPE) return false;
+  const auto* cs = static_cast<const btCylinderShape*>(cyl->getCollisionShape());
+  const auto* bs = static_cast<const btBoxShape*>(box->getCollisionShape());
+  const int up = cs->getUpAxis();
+  const btVector3& core = cs->getHalfExtentsWithoutMargin();
+  const btTransform rel = box->getWorldTransform().inverseTimes(cyl->getWorldTransform());
+  const btVector3 axis = rel.getBasis().getColumn(up);
+  const btVector3& box_core = bs->getHalfExtentsWithoutMargin();
+  const std::optional<FaceContact> c = cylinder_box_face_contact(
+      Eigen::Vector3d(box_core.x(), box_core.y(), box_core.z()), bs->getMargin(),
+      Eigen::Vector3d(rel.getOrigin().x(), rel.getOrigin().y(), rel.getOrigin().z()),
+      Eigen::Vector3d(axis.x(), axis.y(), axis.z()), core[(up + 1) % 3], core[up], cs->getMargin());
+  if (!c) return false;
+  const btTransform& to_world = box->getWorldTransform();
+  const btVector3 n = to_world.getBasis() * btVector3(c->normal.x(), c->normal.y(), c->normal.z());
+  const btVector3 on_box = to_world * btVector3(c->on_box.x(), c->on_box.y(), c->on_box.z());
+  // Bullet's convention: the normal on B points towards A, the point is B's.
+  const btVector3 normal_on_b = a_is_cylinder ? n : -n;
+  const btVector3 point_on_b = a_is_cylinder ? on_box : on_box + n * c->distance;
+  result->setPersistentManifold(manifold);
+  const double threshold = cs->getMargin() + bs->getMargin() + manifold->getContactBreakingThreshold() +
+                           result->m_closestPointDistanceThreshold;
+  if (c->distance < threshold) result->addContactPoint(normal_on_b, point_on_b, c->distance);
+  result->refreshContactPoints();
+  return true;
+}
+
 class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
  public:
   using btConvexConvexAlgorithm::btConvexConvexAlgorithm;
+  bool face_contacts_ = false;  // simulation.narrow_phase: closed_form
 
   void processCollision(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b,
                         const btDispatcherInfo& info, btManifoldResult* result) override {
@@ -119,6 +254,13 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
       }
       return;
     }
+    // A face's contact in closed form once the pair has its manifold (the
+    // first contact goes through GJK, which makes it).
+    if (face_contacts_) {
+      btManifoldArray manifolds;
+      getAllContactManifolds(manifolds);
+      if (manifolds.size() == 1 && add_face_contact(a, b, a_is_cylinder, manifolds[0], result)) return;
+    }
     btConvexConvexAlgorithm::processCollision(a, b, info, result);
   }
 
@@ -128,12 +270,15 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
 
 struct CulledCreateFunc : public btCollisionAlgorithmCreateFunc {
   btConvexPenetrationDepthSolver* solver = nullptr;
+  bool face_contacts = false;
   btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
                                                  const btCollisionObjectWrapper* a,
                                                  const btCollisionObjectWrapper* b) override {
     // Bullet's defaults for convex pairs: no perturbation.
     void* mem = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(CulledConvexAlgorithm));
-    return new (mem) CulledConvexAlgorithm(ci.m_manifold, ci, a, b, solver, 0, 3);
+    auto* algorithm = new (mem) CulledConvexAlgorithm(ci.m_manifold, ci, a, b, solver, 0, 3);
+    algorithm->face_contacts_ = face_contacts;
+    return algorithm;
   }
 };
 
@@ -150,7 +295,8 @@ CollisionCull::CollisionCull() : impl_(std::make_unique<Impl>()) {
 
 CollisionCull::~CollisionCull() = default;
 
-void CollisionCull::install(btCollisionDispatcher& dispatcher) {
+void CollisionCull::install(btCollisionDispatcher& dispatcher, bool closed_form) {
+  impl_->create.face_contacts = closed_form;
   for (int other : {BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE}) {
     dispatcher.registerCollisionCreateFunc(CYLINDER_SHAPE_PROXYTYPE, other, &impl_->create);
     dispatcher.registerCollisionCreateFunc(other, CYLINDER_SHAPE_PROXYTYPE, &impl_->create);

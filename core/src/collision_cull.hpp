@@ -31,8 +31,11 @@ class CollisionCull {
   CollisionCull& operator=(const CollisionCull&) = delete;
 
   // Routes cylinder-box and cylinder-convex-hull pairs (both orders) of the
-  // dispatcher through the test. Call before any collision object exists.
-  void install(btCollisionDispatcher& dispatcher);
+  // dispatcher through the test; with `closed_form`, a cylinder's contact
+  // on a box's face or edge is then found in closed form where that is
+  // exact (cylinder_box_face_contact), GJK finding the rest. Call before any
+  // collision object exists.
+  void install(btCollisionDispatcher& dispatcher, bool closed_form);
 
  private:
   struct Impl;

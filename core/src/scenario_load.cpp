@@ -345,6 +345,7 @@ void serialize(A& a, SimulationSpec& x) {
   a.quantity("gravity", x.gravity, dim::acceleration);
   a.integer("solver_iterations", x.solver_iterations);
   a.string("impact_law", x.impact_law);
+  a.string("narrow_phase", x.narrow_phase);
 }
 
 template <class A>
@@ -1399,6 +1400,9 @@ void validate_derailment(const Scenario& s, const Validator& v, double vehicle_f
   v.positive("track.sleepers.break_force", tr.sleepers.break_force, dim::force);
   if (s.simulation.impact_law != "bullet" && s.simulation.impact_law != "crushing")
     v.fail_at("simulation.impact_law", "'" + s.simulation.impact_law + "' is not an impact law (expected bullet or crushing)");
+  if (s.simulation.narrow_phase != "gjk" && s.simulation.narrow_phase != "closed_form")
+    v.fail_at("simulation.narrow_phase",
+              "'" + s.simulation.narrow_phase + "' is not a narrow phase (expected gjk or closed_form)");
   v.positive("track.sleepers.mass", tr.sleepers.mass, dim::mass);
   for (const auto& [m, ms] : {std::pair{"concrete", &s.materials.concrete},
                                std::pair{"slab_concrete", &s.materials.slab_concrete},

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "derail/cylinder_cull.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -72,15 +73,7 @@ TEST(CylinderCull, BoxBesideTheWheelFaceIsApartOnlyBeyondTheGap) {
 // Random boxes of all sizes and orientations around the wheel: whenever the
 // test says apart, the sampled distance says so too.
 TEST(CylinderCull, NeverCallsTouchingShapesApart) {
-  std::uint64_t state = 12345;
-  auto uniform = [&state](double lo, double hi) {  // splitmix64
-    state += 0x9E3779B97F4A7C15ull;
-    std::uint64_t z = state;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return lo + (hi - lo) * double(z >> 11) / double(1ull << 53);
-  };
+  derail::test::Uniform uniform{12345};
   const double gap = 0.02;
   int apart = 0, close = 0;
   for (int trial = 0; trial < 3000; ++trial) {

@@ -348,6 +348,7 @@ std::vector<std::pair<std::string, std::string>> AllStrings(const Scenario& s) {
       {"name", s.name},
       {"description", s.description},
       {"simulation.impact_law", s.simulation.impact_law},
+      {"simulation.narrow_phase", s.simulation.narrow_phase},
       {"contact.method", s.contact.method},
       {"track.rail.profile", s.track.rail.profile.path},
       {"vehicle.name", s.vehicle.name},
@@ -1114,7 +1115,8 @@ TEST(ScenarioOverrides, ErrorsPointIntoTheOverride) {
 // Every key set to a value that differs from its default.
 const std::string kFull = R"(name: full
 description: "Every key set: \"quoted\", back\\slash, tab\tand unicode \u00e9."
-simulation: {duration: 2.5 s, time_step: 0.25 ms, gravity: 9.81 m/s^2, solver_iterations: 37, impact_law: bullet}
+simulation: {duration: 2.5 s, time_step: 0.25 ms, gravity: 9.81 m/s^2, solver_iterations: 37, impact_law: bullet,
+            narrow_phase: closed_form}
 output: {timeseries_rate: 333 Hz}
 track:
   length: 120 m
@@ -1368,6 +1370,7 @@ TEST(ScenarioResolved, WagonResolvedTextIsFixed) {
       "  gravity: 9.80665 m/s^2\n"
       "  solver_iterations: 20\n"
       "  impact_law: \"crushing\"\n"
+      "  narrow_phase: \"gjk\"\n"
       "output:\n"
       "  timeseries_rate: 1000 Hz\n"
       "track:\n"

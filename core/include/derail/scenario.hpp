@@ -35,6 +35,12 @@ struct SimulationSpec {
   // docs/model.md "Impacts" (concrete that crushes, DCP segments on
   // anchorages, sleepers breaking out by force), the default (issue 14).
   std::string impact_law = "crushing";
+  // How Bullet's narrow phase finds the contacts of the wheelsets'
+  // cylinders on boxes (sleepers, walls, clamps, the device): "gjk", its
+  // GJK and EPA for every pair; "closed_form", a contact on a box's face,
+  // or of a cylinder's side on a box's edge, in closed form where that is
+  // provably the exact distance or depth, GJK for the rest (docs/model.md).
+  std::string narrow_phase = "gjk";
 };
 
 struct OutputSpec {

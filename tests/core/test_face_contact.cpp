@@ -1,0 +1,211 @@
+// The cylinder-box contact in closed form (derail/cylinder_cull.hpp): where
+// it answers, it must be what Bullet's own GJK and EPA find for the same two
+// rounded shapes, the distance of separated shapes and the penetration depth
+// of overlapping ones alike.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <optional>
+
+#include <Eigen/Geometry>
+
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
+#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
+#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
+
+#include "derail/cylinder_cull.hpp"
+#include "derail/world.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+constexpr double kMargin = 0.002;  // the world's (world_build.cpp)
+
+using Rng = derail::test::Uniform;
+
+btVector3 bt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+Eigen::Vector3d eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+struct Pose {
+  Eigen::Matrix3d rotation;
+  Eigen::Vector3d origin;
+};
+
+// A cylinder (axis y, outer radius and half height) and a box (outer half
+// extents) as the world builds them, posed in the box's frame.
+struct Case {
+  double radius, half_height;
+  Eigen::Vector3d box_half;
+  Pose cylinder;
+};
+
+// Bullet's answer: signed distance and the normal on the box (towards the
+// cylinder), in the box's frame.
+bool bullet_contact(const Case& c, double* distance, Eigen::Vector3d* normal) {
+  btCylinderShape cylinder(btVector3(c.radius, c.half_height, c.radius));
+  cylinder.setMargin(kMargin);
+  btBoxShape box(bt(c.box_half));
+  box.setMargin(kMargin);
+  btVoronoiSimplexSolver simplex;
+  btGjkEpaPenetrationDepthSolver epa;
+  btGjkPairDetector gjk(&cylinder, &box, &simplex, &epa);
+  btDiscreteCollisionDetectorInterface::ClosestPointInput input;
+  btMatrix3x3 basis;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) basis[r][k] = c.cylinder.rotation(r, k);
+  input.m_transformA = btTransform(basis, bt(c.cylinder.origin));
+  input.m_transformB.setIdentity();
+  input.m_maximumDistanceSquared = 1e6;
+  btPointCollector out;
+  gjk.getClosestPoints(input, out, nullptr);
+  if (!out.m_hasResult) return false;
+  *distance = out.m_distance;
+  *normal = eig(out.m_normalOnBInWorld);
+  return true;
+}
+
+std::optional<derail::FaceContact> closed_form(const Case& c) {
+  return derail::cylinder_box_face_contact(c.box_half - Eigen::Vector3d::Constant(kMargin), kMargin,
+                                           c.cylinder.origin, c.cylinder.rotation.col(1),
+                                           c.radius - kMargin, c.half_height - kMargin, kMargin);
+}
+
+Eigen::Matrix3d rotation(double yaw, double roll, double pitch) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
+      .toRotationMatrix();
+}
+
+// Derailed wheels as the runs meet them: a tread, a flange or an axle
+// (axis across the track, yawed and rolled a little, or tumbling) on a
+// sleeper's top or arris, on a wall's face or across its top, from 5 mm
+// apart to 25 mm deep.
+Case random_case(Rng& rng) {
+  Case c;
+  const int part = int(rng(0, 3));
+  c.radius = part == 0 ? 0.43 : part == 1 ? 0.458 : 0.08;
+  c.half_height = part == 0 ? 0.055 : part == 1 ? 0.0125 : 1.1;
+  const bool wall = rng(0, 1) < 0.5;
+  c.box_half = wall ? Eigen::Vector3d(2.5, 0.15, 0.2) : Eigen::Vector3d(0.14, 1.3, 0.11);
+  const bool tumbling = rng(0, 1) < 0.2;
+  const Eigen::Matrix3d r = tumbling ? rotation(rng(-3.2, 3.2), rng(-1.6, 1.6), rng(-3.2, 3.2))
+                                     : rotation(rng(-0.05, 0.05), rng(-0.05, 0.05), rng(-3.2, 3.2));
+  c.cylinder.rotation = r;
+  // Put the cylinder's point lowest along a random direction near the
+  // box's top or side at the wanted depth.
+  const double depth = rng(-0.005, 0.025);
+  Eigen::Vector3d target(rng(-1, 1) * c.box_half.x(), rng(-1, 1) * c.box_half.y(), c.box_half.z());
+  Eigen::Vector3d dir(rng(-0.4, 0.4), rng(-0.4, 0.4), 1.0);
+  if (rng(0, 1) < 0.3) target.y() = (rng(0, 1) < 0.5 ? 1 : -1) * c.box_half.y(), dir = {rng(-0.4, 0.4), 1, rng(-0.4, 0.4)};
+  if (target.y() < 0 && dir.y() > 0) dir.y() = -dir.y();
+  dir.normalize();
+  // The cylinder's support point towards -dir, from its centre.
+  const Eigen::Vector3d a = r.col(1);
+  const Eigen::Vector3d radial = -dir - (-dir).dot(a) * a;
+  Eigen::Vector3d support = ((-dir).dot(a) >= 0 ? c.half_height : -c.half_height) * a;
+  if (radial.norm() > 1e-9) support += c.radius * radial.normalized();
+  c.cylinder.origin = target - depth * dir - support;
+  return c;
+}
+
+// Where the closed form answers: apart, GJK's distance is the same (or
+// longer, where it stops short of converging on the round rim); in
+// contact, moving the cylinder out along the normal by the depth (and 1 µm)
+// parts the shapes, and EPA's depth is the same, or shallower where EPA
+// stops before it has converged on the round rim (its polytope lies inside
+// the shapes' difference, so it can only underestimate).
+TEST(FaceContact, AgreesWithGjkAndEpaWhereItAnswers) {
+  Rng rng{2024};
+  int answered = 0, apart = 0, penetrating = 0, epa_short = 0;
+  const int trials = 20000;
+  double worst_apart = 0, worst_angle = 0, worst_epa = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Case c = random_case(rng);
+    const std::optional<derail::FaceContact> mine = closed_form(c);
+    if (!mine) continue;
+    double distance = 0;
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+    ASSERT_TRUE(bullet_contact(c, &distance, &normal)) << "trial " << trial;
+    ++answered;
+    if (mine->distance >= 0) {
+      ++apart;
+      worst_apart = std::max(worst_apart, std::abs(mine->distance - distance));
+      // GJK's distance converges from above on the round rim.
+      EXPECT_NEAR(mine->distance, distance, 1e-6) << "trial " << trial;
+      EXPECT_GT(distance, mine->distance - 1e-9) << "trial " << trial << ": GJK closer";
+    } else {
+      ++penetrating;
+      Case moved = c;
+      moved.cylinder.origin += (-mine->distance + 1e-6) * mine->normal;
+      double parted = 0;
+      Eigen::Vector3d ignored;
+      ASSERT_TRUE(bullet_contact(moved, &parted, &ignored));
+      EXPECT_GT(parted, 0.5e-6) << "trial " << trial;
+      EXPECT_GT(distance, mine->distance - 1e-9) << "trial " << trial << ": EPA deeper";
+      if (distance - mine->distance > 1e-6) ++epa_short;
+      worst_epa = std::max(worst_epa, distance - mine->distance);
+    }
+    const double angle = std::acos(std::clamp(mine->normal.dot(normal.normalized()), -1.0, 1.0));
+    if (std::abs(distance - mine->distance) < 1e-6 && std::abs(distance) > 1e-5) worst_angle = std::max(worst_angle, angle);
+  }
+  std::printf("answered %d of %d (%d apart, worst |d - gjk| %.2g m; %d in contact, EPA shallower by > 1 um in %d, "
+              "by %.2g m at most); normal within %.2g rad where they agree\n",
+              answered, trials, apart, worst_apart, penetrating, epa_short, worst_epa, worst_angle);
+  EXPECT_LT(worst_angle, 1e-4);
+  EXPECT_LT(epa_short, penetrating / 100);
+  // Both signs are exercised, and the closed form answers a good share.
+  EXPECT_GT(apart, 500);
+  EXPECT_GT(penetrating, 5000);
+}
+
+TEST(FaceContact, TreadOnASleeperTopAndOnItsArris) {
+  const Eigen::Vector3d sleeper(0.14 - kMargin, 1.3 - kMargin, 0.11 - kMargin);
+  const Eigen::Vector3d axis = Eigen::Vector3d::UnitY();
+  const double r = 0.43 - kMargin, h = 0.055 - kMargin;
+  // Over the top, 3 mm deep: the top face, 3 mm.
+  auto top = derail::cylinder_box_face_contact(sleeper, kMargin, {0.05, 0.6, 0.11 + 0.43 - 0.003}, axis, r, h,
+                                               kMargin);
+  ASSERT_TRUE(top);
+  EXPECT_NEAR(top->distance, -0.003, 1e-12);
+  EXPECT_NEAR(top->normal.z(), 1.0, 1e-12);
+  // Between two sleepers, resting on this one's arris (the edge along y at
+  // x = +0.14): the normal from the rounded arris to the axle's axis.
+  const Eigen::Vector3d edge(0.14 - kMargin, 0.6, 0.11 - kMargin);
+  const Eigen::Vector3d centre = edge + Eigen::Vector3d(0.3, 0, 0.3).normalized() * (0.43 + kMargin - 0.004);
+  auto arris = derail::cylinder_box_face_contact(sleeper, kMargin, centre, axis, r, h, kMargin);
+  ASSERT_TRUE(arris);
+  EXPECT_NEAR(arris->distance, -0.004, 1e-12);
+  EXPECT_NEAR(arris->normal.x(), std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(arris->normal.z(), std::sqrt(0.5), 1e-12);
+  // The rim of a yawed wheel on the arris is not answered: GJK decides.
+  const Eigen::Vector3d yawed = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()) * axis;
+  EXPECT_FALSE(derail::cylinder_box_face_contact(sleeper, kMargin, centre, yawed, r, h, kMargin));
+}
+
+// The derailments onto DCP Type 1 with the closed form (simulation.
+// narrow_phase: closed_form): bounded as with GJK (no 1 ms sample gains 1 %
+// of the energy), the wall struck, and the wagon's wheelsets held within
+// the wall's free travel plus 0.1 m (test_containment's bound).
+TEST(FaceContact, DerailmentsOntoTheDcpStayBoundedAndContained) {
+  for (const char* file : {"wagon-52kmh-dcp1.yaml", "ktx-like-300kmh-dcp1.yaml"}) {
+    SCOPED_TRACE(file);
+    derail::World w(derail::test::load(file, {{"simulation.narrow_phase", "closed_form"}}));
+    derail::test::expect_bounded_derailment(w, 2.0);
+    bool struck = false;
+    for (const derail::Event& e : w.events()) struck = struck || e.type == "dcp_contact";
+    EXPECT_TRUE(struck);
+    if (std::string(file) != "wagon-52kmh-dcp1.yaml") continue;
+    for (const derail::BodyInfo& b : w.bodies()) {
+      if (b.name.rfind("wheelset", 0) != 0) continue;
+      EXPECT_LT(std::abs(w.state({int(&b - w.bodies().data())}).position.y()), 0.68 - 0.40 + 0.1) << b.name;
+    }
+  }
+}
+
+}  // namespace
