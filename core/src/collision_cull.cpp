@@ -196,7 +196,7 @@ bool apart(const btCollisionObjectWrapper* cyl, const btCollisionObjectWrapper* 
   return cylinder_box_apart(r, h, centre, axes, gap);
 }
 
-// The contact of a cylinder on a box's face in closed form
+// The contact of a cylinder on a box's face or edge in closed form
 // (cylinder_box_face_contact), given to the pair's manifold as GJK's would
 // be: the point within Bullet's distance threshold is added, then the
 // manifold's points refreshed. False when GJK must decide.
@@ -254,8 +254,8 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
       }
       return;
     }
-    // A face's contact in closed form once the pair has its manifold (the
-    // first contact goes through GJK, which makes it).
+    // A face's or an edge's contact in closed form once the pair has its
+    // manifold (the first contact goes through GJK, which makes it).
     if (face_contacts_) {
       btManifoldArray manifolds;
       getAllContactManifolds(manifolds);
