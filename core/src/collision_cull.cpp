@@ -5,6 +5,8 @@
 #include <cmath>
 #include <optional>
 
+#include <Eigen/Geometry>
+
 #include <BulletCollision/BroadphaseCollision/btBroadphaseProxy.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
 #include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
@@ -108,7 +110,75 @@ std::optional<FaceContact> edge_contact(int k, const Eigen::Vector3d& box_core, 
     if (std::abs(axial) > half_height - std::max(0.0, radius - radial)) return std::nullopt;
   }
   FaceContact c;
+  c.feature = FaceContact::Feature::edge;
   c.distance = distance;
+  c.normal = n;
+  c.on_box = on_edge + box_margin * n;
+  return c;
+}
+
+// The contact of an end disk's rim on the box's edge `k` (as above), when
+// the two cores are apart and it certainly is that contact: the rim's
+// point nearest the edge's line (Newton on the rim angle) and its foot on
+// the edge, inside the edge's length, are joined by a direction that points
+// out of the box between the edge's two faces and out of the cylinder
+// between its end face and its side at that point. The plane across that
+// direction then supports both cores, so their distance is exact, and the
+// rounded shapes' distance is that less both margins.
+std::optional<FaceContact> rim_edge_contact(int k, const Eigen::Vector3d& box_core, double box_margin,
+                                            const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                                            double radius, double half_height, double cylinder_margin) {
+  const int i = (k + 1) % 3, j = (k + 2) % 3;
+  Eigen::Vector3d side = Eigen::Vector3d::Zero(), mid = Eigen::Vector3d::Zero();
+  side[i] = centre[i] >= 0 ? 1.0 : -1.0;
+  side[j] = centre[j] >= 0 ? 1.0 : -1.0;
+  mid[i] = side[i] * box_core[i];
+  mid[j] = side[j] * box_core[j];
+  const double end = (mid - centre).dot(axis) >= 0 ? 1.0 : -1.0;  // the end disk towards the edge
+  const Eigen::Vector3d rim_centre = centre + end * half_height * axis;
+  // An orthonormal pair across the axis.
+  const Eigen::Vector3d u = (std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY())
+                                .cross(axis)
+                                .normalized();
+  const Eigen::Vector3d v = axis.cross(u);
+  Eigen::Vector3d e = Eigen::Vector3d::Zero();
+  e[k] = 1;
+  // Start from the rim's point towards the line's nearest point.
+  Eigen::Vector3d to_line = mid + e * (rim_centre - mid)[k] - rim_centre;
+  to_line -= to_line.dot(axis) * axis;
+  if (!(to_line.norm() > 1e-9)) return std::nullopt;
+  double theta = std::atan2(to_line.dot(v), to_line.dot(u));
+  Eigen::Vector3d p, w;
+  double g = 0;
+  for (int iteration = 0; iteration < 8; ++iteration) {
+    const Eigen::Vector3d radial = std::cos(theta) * u + std::sin(theta) * v;
+    const Eigen::Vector3d tangent = -std::sin(theta) * u + std::cos(theta) * v;
+    p = rim_centre + radius * radial;
+    w = p - mid;
+    const Eigen::Vector3d dp = radius * tangent, ddp = -radius * radial;
+    g = w.dot(dp) - w[k] * dp[k];
+    const double dg = dp.dot(dp) + w.dot(ddp) - dp[k] * dp[k] - w[k] * ddp[k];
+    if (!(dg > 0)) return std::nullopt;  // not at a minimum of the distance
+    theta -= g / dg;
+  }
+  const Eigen::Vector3d radial = std::cos(theta) * u + std::sin(theta) * v;
+  p = rim_centre + radius * radial;
+  const double t = (p - mid)[k];
+  if (!(std::abs(t) <= box_core[k])) return std::nullopt;
+  Eigen::Vector3d on_edge = mid;
+  on_edge[k] += t;
+  const Eigen::Vector3d between = p - on_edge;
+  const double gap = between.norm();
+  if (!(gap > 1e-9)) return std::nullopt;
+  const Eigen::Vector3d n = between / gap;
+  const Eigen::Vector3d tangent = -std::sin(theta) * u + std::cos(theta) * v;
+  // Stationary on the rim, out of the box's edge, and -n in the rim point's
+  // normal cone (the end face's normal and the side's, both outward).
+  if (std::abs(n.dot(tangent)) > 1e-9 || n[i] * side[i] < 0 || n[j] * side[j] < 0) return std::nullopt;
+  if (-n.dot(end * axis) < 0 || -n.dot(radial) < 0) return std::nullopt;
+  FaceContact c;
+  c.feature = FaceContact::Feature::rim_on_edge;
+  c.distance = gap - cylinder_margin - box_margin;
   c.normal = n;
   c.on_box = on_edge + box_margin * n;
   return c;
@@ -154,6 +224,9 @@ std::optional<FaceContact> cylinder_box_face_contact(const Eigen::Vector3d& box_
   }
   for (int k = 0; k < 3; ++k)
     if (auto c = edge_contact(k, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin)) return c;
+  for (int k = 0; k < 3; ++k)
+    if (auto c = rim_edge_contact(k, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin))
+      return c;
   return std::nullopt;
 }
 

@@ -120,11 +120,53 @@ Case random_case(Rng& rng) {
 // parts the shapes, and EPA's depth is the same, or shallower where EPA
 // stops before it has converged on the round rim (its polytope lies inside
 // the shapes' difference, so it can only underestimate).
+// The cores' distance of a rim and a box edge (both without margins) by
+// brute force: the rim sampled at 20 000 angles, refined by golden section
+// around the best, each point's distance to the edge segment.
+double rim_edge_distance(const Case& c, const derail::FaceContact& found) {
+  const Eigen::Vector3d a = c.cylinder.rotation.col(1);
+  const Eigen::Vector3d half = c.box_half - Eigen::Vector3d::Constant(kMargin);
+  const double r = c.radius - kMargin, h = c.half_height - kMargin;
+  // The edge nearest the found point, and the rim on its side.
+  const Eigen::Vector3d q = found.on_box - kMargin * found.normal;
+  int k = 0;
+  for (int i = 0; i < 3; ++i)
+    if (half[i] - std::abs(q[i]) > half[k] - std::abs(q[k])) k = i;
+  const double end = (q - c.cylinder.origin).dot(a) >= 0 ? 1 : -1;
+  const Eigen::Vector3d centre = c.cylinder.origin + end * h * a;
+  const Eigen::Vector3d u = a.unitOrthogonal(), v = a.cross(u);
+  auto distance = [&](double theta) {
+    const Eigen::Vector3d p = centre + r * (std::cos(theta) * u + std::sin(theta) * v);
+    Eigen::Vector3d foot = q;
+    foot[k] = std::clamp(p[k], -half[k], half[k]);
+    return (p - foot).norm();
+  };
+  double best = 0, best_d = INFINITY;
+  for (int n = 0; n < 20000; ++n) {
+    const double theta = 2 * M_PI * n / 20000;
+    if (distance(theta) < best_d) best_d = distance(theta), best = theta;
+  }
+  double lo = best - 2 * M_PI / 20000, hi = best + 2 * M_PI / 20000;
+  for (int n = 0; n < 100; ++n) {
+    const double m1 = hi - (hi - lo) * 0.618, m2 = lo + (hi - lo) * 0.618;
+    (distance(m1) < distance(m2) ? hi : lo) = distance(m1) < distance(m2) ? m2 : m1;
+  }
+  return distance(0.5 * (lo + hi)) - 2 * kMargin;
+}
+
+// Where the closed form answers: apart, GJK's distance is the same (or
+// longer, where it stops short of converging on the round rim); in
+// contact, moving the cylinder out along the normal by the depth (and 1 µm)
+// parts the shapes, and EPA's depth is the same, or shallower where EPA
+// stops before it has converged on the round rim (its polytope lies inside
+// the shapes' difference, so it can only underestimate). A rim on an edge,
+// where GJK converges slowest, is checked against the rim's distance to
+// the edge found by brute force too.
 TEST(FaceContact, AgreesWithGjkAndEpaWhereItAnswers) {
   Rng rng{2024};
-  int answered = 0, apart = 0, penetrating = 0, epa_short = 0;
+  int answered = 0, apart = 0, penetrating = 0, epa_short = 0, rims = 0;
   const int trials = 20000;
-  double worst_apart = 0, worst_angle = 0, worst_epa = 0;
+  double worst_apart = 0, worst_angle = 0, worst_epa = 0, worst_rim = 0, worst_rim_gjk = 0;
   for (int trial = 0; trial < trials; ++trial) {
     const Case c = random_case(rng);
     const std::optional<derail::FaceContact> mine = closed_form(c);
@@ -133,35 +175,47 @@ TEST(FaceContact, AgreesWithGjkAndEpaWhereItAnswers) {
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
     ASSERT_TRUE(bullet_contact(c, &distance, &normal)) << "trial " << trial;
     ++answered;
-    if (mine->distance >= 0) {
+    // GJK converges from above on the round rim: never closer.
+    EXPECT_GT(distance, mine->distance - 1e-9) << "trial " << trial << ": Bullet closer";
+    if (mine->feature == derail::FaceContact::Feature::rim_on_edge) {
+      ++rims;
+      const double reference = rim_edge_distance(c, *mine);
+      worst_rim = std::max(worst_rim, std::abs(mine->distance - reference));
+      worst_rim_gjk = std::max(worst_rim_gjk, distance - mine->distance);
+      EXPECT_NEAR(mine->distance, reference, 1e-9) << "trial " << trial;
+    } else if (mine->distance >= 0) {
       ++apart;
       worst_apart = std::max(worst_apart, std::abs(mine->distance - distance));
-      // GJK's distance converges from above on the round rim.
       EXPECT_NEAR(mine->distance, distance, 1e-6) << "trial " << trial;
-      EXPECT_GT(distance, mine->distance - 1e-9) << "trial " << trial << ": GJK closer";
     } else {
       ++penetrating;
+      if (distance - mine->distance > 1e-6) ++epa_short;
+      worst_epa = std::max(worst_epa, distance - mine->distance);
+    }
+    if (mine->distance < 0) {
       Case moved = c;
       moved.cylinder.origin += (-mine->distance + 1e-6) * mine->normal;
       double parted = 0;
       Eigen::Vector3d ignored;
       ASSERT_TRUE(bullet_contact(moved, &parted, &ignored));
       EXPECT_GT(parted, 0.5e-6) << "trial " << trial;
-      EXPECT_GT(distance, mine->distance - 1e-9) << "trial " << trial << ": EPA deeper";
-      if (distance - mine->distance > 1e-6) ++epa_short;
-      worst_epa = std::max(worst_epa, distance - mine->distance);
     }
     const double angle = std::acos(std::clamp(mine->normal.dot(normal.normalized()), -1.0, 1.0));
-    if (std::abs(distance - mine->distance) < 1e-6 && std::abs(distance) > 1e-5) worst_angle = std::max(worst_angle, angle);
+    if (mine->feature != derail::FaceContact::Feature::rim_on_edge && std::abs(distance - mine->distance) < 1e-6 &&
+        std::abs(distance) > 1e-5)
+      worst_angle = std::max(worst_angle, angle);
   }
-  std::printf("answered %d of %d (%d apart, worst |d - gjk| %.2g m; %d in contact, EPA shallower by > 1 um in %d, "
-              "by %.2g m at most); normal within %.2g rad where they agree\n",
-              answered, trials, apart, worst_apart, penetrating, epa_short, worst_epa, worst_angle);
+  std::printf("answered %d of %d: %d apart (worst |d - gjk| %.2g m), %d in contact (EPA shallower by > 1 um in %d, "
+              "by %.2g m at most), normal within %.2g rad where they agree; %d rims on edges (within %.2g m of "
+              "brute force, GJK up to %.2g m further)\n",
+              answered, trials, apart, worst_apart, penetrating, epa_short, worst_epa, worst_angle, rims, worst_rim,
+              worst_rim_gjk);
   EXPECT_LT(worst_angle, 1e-4);
   EXPECT_LT(epa_short, penetrating / 100);
-  // Both signs are exercised, and the closed form answers a good share.
+  // Every kind is exercised, and the closed form answers a good share.
   EXPECT_GT(apart, 500);
   EXPECT_GT(penetrating, 5000);
+  EXPECT_GT(rims, 50);
 }
 
 TEST(FaceContact, TreadOnASleeperTopAndOnItsArris) {
@@ -183,7 +237,8 @@ TEST(FaceContact, TreadOnASleeperTopAndOnItsArris) {
   EXPECT_NEAR(arris->distance, -0.004, 1e-12);
   EXPECT_NEAR(arris->normal.x(), std::sqrt(0.5), 1e-12);
   EXPECT_NEAR(arris->normal.z(), std::sqrt(0.5), 1e-12);
-  // The rim of a yawed wheel on the arris is not answered: GJK decides.
+  // A yawed wheel's rim pressed as deep into the arris (the cores overlap)
+  // is not answered: GJK and EPA decide.
   const Eigen::Vector3d yawed = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()) * axis;
   EXPECT_FALSE(derail::cylinder_box_face_contact(sleeper, kMargin, centre, yawed, r, h, kMargin));
 }

@@ -24,6 +24,8 @@ bool cylinder_box_apart(double r, double h, const Eigen::Vector3d& centre,
 // Bullet's convex shapes are: each is its core (the shape shrunk by its
 // margin) swept by a ball of the margin's radius.
 struct FaceContact {
+  enum class Feature { face, edge, rim_on_edge };
+  Feature feature = Feature::face;  // the box's face, the cylinder's side on an edge, an end disk's rim on an edge
   double distance = 0;       // [m] signed; < 0: the penetration depth
   Eigen::Vector3d normal;    // the face's outward normal
   Eigen::Vector3d on_box;    // the point on the box's surface
@@ -37,7 +39,9 @@ struct FaceContact {
 // face's flat part, inside by at least its depth beyond the rounding.
 // Then the distance along the face normal is the shapes' exact distance
 // or penetration depth (no shorter way out of the box exists from that
-// point), and no iteration is needed. Otherwise nullopt: GJK decides.
+// point), and no iteration is needed. Likewise, when proven, the side of
+// the cylinder on a box edge, and (cores apart) an end disk's rim on an
+// edge. Otherwise nullopt: GJK decides.
 std::optional<FaceContact> cylinder_box_face_contact(const Eigen::Vector3d& box_core, double box_margin,
                                                      const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
                                                      double radius, double half_height, double cylinder_margin);
