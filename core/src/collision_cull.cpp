@@ -13,6 +13,7 @@
 #include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
 
@@ -269,6 +270,59 @@ bool apart(const btCollisionObjectWrapper* cyl, const btCollisionObjectWrapper* 
   return cylinder_box_apart(r, h, centre, axes, gap);
 }
 
+// How far apart a plane across the world direction `u` holds the cylinder
+// (beyond it) and the convex hull (behind it), margins included: the
+// cylinder's lowest point along u less the hull's highest. Greater than a
+// gap, it proves the shapes at least that far apart.
+double separation_along(const btVector3& u, const btCollisionObjectWrapper* cyl,
+                        const btCollisionObjectWrapper* hull) {
+  const auto* c = static_cast<const btCylinderShape*>(cyl->getCollisionShape());
+  const int up = c->getUpAxis();
+  const btVector3& core = c->getHalfExtentsWithoutMargin();
+  const btTransform& tc = cyl->getWorldTransform();
+  const double along = u.dot(tc.getBasis().getColumn(up));
+  const double lowest = u.dot(tc.getOrigin()) - core[(up + 1) % 3] * std::sqrt(std::max(0.0, 1 - along * along)) -
+                        core[up] * std::abs(along) - c->getMargin();
+  const auto* h = static_cast<const btConvexHullShape*>(hull->getCollisionShape());
+  const btTransform& th = hull->getWorldTransform();
+  const btVector3 local = u * th.getBasis();  // the direction in the hull's frame
+  double highest = -INFINITY;
+  for (int i = 0; i < h->getNumPoints(); ++i) highest = std::max(highest, double(local.dot(h->getScaledPoint(i))));
+  return lowest - (highest + u.dot(th.getOrigin()) + h->getMargin());
+}
+
+// Whether a cylinder and a convex hull (a rail head, 5 m of 60E1 extruded)
+// are more than `gap` apart, by a plane across one of a few directions: the
+// one that proved it last time for this pair (`last`, updated), the
+// cylinder's radial direction from the hull's middle, and the hull's own
+// vertical and lateral. The hull's bounding box, which apart() tests,
+// stands off its rounded gauge corner; a wheel near the corner is not apart
+// from the box, but is from the hull.
+bool hull_apart(const btCollisionObjectWrapper* cyl, const btCollisionObjectWrapper* hull, double gap,
+                btVector3& last) {
+  if (hull->getCollisionShape()->getShapeType() != CONVEX_HULL_SHAPE_PROXYTYPE) return false;
+  if (!last.fuzzyZero() && separation_along(last, cyl, hull) > gap) return true;
+  const auto* c = static_cast<const btCylinderShape*>(cyl->getCollisionShape());
+  const btVector3 axis = cyl->getWorldTransform().getBasis().getColumn(c->getUpAxis());
+  btVector3 lo, hi;
+  hull->getCollisionShape()->getAabb(hull->getWorldTransform(), lo, hi);
+  btVector3 radial = cyl->getWorldTransform().getOrigin() - (lo + hi) * 0.5;
+  radial -= axis * radial.dot(axis);
+  const btMatrix3x3& basis = hull->getWorldTransform().getBasis();
+  const btVector3 towards = cyl->getWorldTransform().getOrigin() - hull->getWorldTransform().getOrigin();
+  btVector3 candidates[3] = {radial, basis.getColumn(2), basis.getColumn(1)};
+  for (btVector3& u : candidates) {
+    if (u.length2() < 1e-24) continue;
+    u.normalize();
+    if (u.dot(towards) < 0) u = -u;
+    if (separation_along(u, cyl, hull) > gap) {
+      last = u;
+      return true;
+    }
+  }
+  return false;
+}
+
 // The contact of a cylinder on a box's face or edge in closed form
 // (cylinder_box_face_contact), given to the pair's manifold as GJK's would
 // be: the point within Bullet's distance threshold is added, then the
@@ -316,7 +370,9 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
     if (gap_ < 0) gap_ = breaking_threshold(a, b) + 0.001;
     const double gap = gap_ + result->m_closestPointDistanceThreshold;
     const bool a_is_cylinder = a->getCollisionShape()->getShapeType() == CYLINDER_SHAPE_PROXYTYPE;
-    if (a_is_cylinder ? apart(a, b, gap) : apart(b, a, gap)) {
+    const btCollisionObjectWrapper* cyl = a_is_cylinder ? a : b;
+    const btCollisionObjectWrapper* other = a_is_cylinder ? b : a;
+    if (apart(cyl, other, gap) || (getManifold() && hull_apart(cyl, other, gap, separating_axis_))) {
       // What Bullet does when GJK finds the shapes apart: drop the old points.
       btManifoldArray manifolds;
       getAllContactManifolds(manifolds);
@@ -339,6 +395,7 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
 
  private:
   double gap_ = -1;  // the pair's breaking threshold + 1 mm, once known
+  btVector3 separating_axis_{0, 0, 0};  // the direction that last proved a hull apart
 };
 
 struct CulledCreateFunc : public btCollisionAlgorithmCreateFunc {

@@ -12,13 +12,19 @@
 
 #include <Eigen/Geometry>
 
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btCollisionWorld.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
 #include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
 #include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
 
+#include "../../core/src/collision_cull.hpp"
 #include "derail/cylinder_cull.hpp"
 #include "derail/world.hpp"
 #include "test_support.hpp"
@@ -261,6 +267,79 @@ TEST(FaceContact, DerailmentsOntoTheDcpStayBoundedAndContained) {
       EXPECT_LT(std::abs(w.state({int(&b - w.bodies().data())}).position.y()), 0.68 - 0.40 + 0.1) << b.name;
     }
   }
+}
+
+// The rejection test in front of GJK changes nothing: a flange wandering
+// about a rail head's hull (5 m of a rounded head, as world_build.cpp
+// makes it) for 4000 steps gives the same manifold points, step by step
+// and bit for bit, with the test (CollisionCull, narrow_phase gjk) as with
+// Bullet's own algorithm. Its hull test proves pairs apart by planes across
+// a few directions that GJK would have found apart.
+TEST(FaceContact, TheCullChangesNoContactOnARailHead) {
+  struct Scene {
+    btDefaultCollisionConfiguration config;
+    derail::CollisionCull cull;
+    btCollisionDispatcher dispatcher{&config};
+    btDbvtBroadphase broadphase;
+    btCollisionWorld world{&dispatcher, &broadphase, &config};
+    btConvexHullShape head;
+    btCylinderShape flange{btVector3(0.458, 0.0125, 0.458)};
+    btCollisionObject rail, wheel;
+    explicit Scene(bool culled) {
+      if (culled) cull.install(dispatcher, false);
+      // A 72 mm head, its top a 300 mm crown, its corners 13 mm radii.
+      for (double x : {-2.5, 2.5}) {
+        for (int i = 0; i <= 16; ++i) {
+          const double phi = M_PI * i / 16;  // around the head, field side to gauge side
+          const double y = -0.036 * std::cos(phi), z = 0.013 * std::sin(phi) + 0.001 * std::sin(phi) * std::sin(phi);
+          head.addPoint(btVector3(x, y, z), false);
+        }
+        head.addPoint(btVector3(x, -0.036, -0.05), false);
+        head.addPoint(btVector3(x, 0.036, -0.05), false);
+      }
+      head.recalcLocalAabb();
+      head.setMargin(0.001);
+      flange.setMargin(kMargin);
+      rail.setCollisionShape(&head);
+      wheel.setCollisionShape(&flange);
+      world.addCollisionObject(&rail);
+      world.addCollisionObject(&wheel);
+    }
+  };
+  Scene plain(false), culled(true);
+  Rng rng{7};
+  Eigen::Vector3d at(0.3, 0.08, 0.458 + 0.02);
+  double yaw = 0, roll = 0;
+  int touching = 0;
+  for (int step = 0; step < 4000; ++step) {
+    at += Eigen::Vector3d(rng(-0.004, 0.004), rng(-0.003, 0.003), rng(-0.003, 0.003));
+    at.y() = std::clamp(at.y(), -0.12, 0.12);
+    at.z() = std::clamp(at.z(), 0.458 - 0.015, 0.458 + 0.06);
+    yaw = std::clamp(yaw + rng(-0.005, 0.005), -0.05, 0.05);
+    roll = std::clamp(roll + rng(-0.005, 0.005), -0.05, 0.05);
+    const Eigen::Matrix3d r = rotation(yaw, roll, 0);
+    btMatrix3x3 basis;
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) basis[i][k] = r(i, k);
+    for (Scene* scene : {&plain, &culled}) {
+      scene->wheel.setWorldTransform(btTransform(basis, bt(at)));
+      scene->world.performDiscreteCollisionDetection();
+    }
+    ASSERT_EQ(plain.dispatcher.getNumManifolds(), culled.dispatcher.getNumManifolds()) << "step " << step;
+    for (int m = 0; m < plain.dispatcher.getNumManifolds(); ++m) {
+      const btPersistentManifold* p = plain.dispatcher.getManifoldByIndexInternal(m);
+      const btPersistentManifold* c = culled.dispatcher.getManifoldByIndexInternal(m);
+      ASSERT_EQ(p->getNumContacts(), c->getNumContacts()) << "step " << step;
+      touching += p->getNumContacts() > 0;
+      for (int k = 0; k < p->getNumContacts(); ++k) {
+        EXPECT_EQ(p->getContactPoint(k).getDistance(), c->getContactPoint(k).getDistance()) << "step " << step;
+        EXPECT_EQ(p->getContactPoint(k).m_positionWorldOnB, c->getContactPoint(k).m_positionWorldOnB);
+      }
+    }
+  }
+  // The flange met the head often, and left it often.
+  EXPECT_GT(touching, 400);
+  EXPECT_LT(touching, 3600);
 }
 
 }  // namespace
