@@ -41,6 +41,22 @@ TEST(Determinism, TwoFreshWorldsGiveBitIdenticalStates) {
   EXPECT_NE(hash_states(a), hash_states(fresh));
 }
 
+TEST(Determinism, ADerailmentGivesBitIdenticalStatesWithEitherNarrowPhase) {
+  // Through the wheels' strikes on the sleepers and the wall (derailment at
+  // about 0.24 s), where the narrow phase finds contacts every step.
+  for (const char* narrow_phase : {"gjk", "closed_form"}) {
+    SCOPED_TRACE(narrow_phase);
+    const Scenario sc = test::load("wagon-52kmh-dcp1.yaml", {{"simulation.narrow_phase", narrow_phase}});
+    World a(sc), b(sc);
+    for (int i = 0; i < 2000; ++i) {
+      a.step();
+      b.step();
+    }
+    ASSERT_TRUE(test::derailed(a));
+    EXPECT_EQ(hash_states(a), hash_states(b));
+  }
+}
+
 TEST(Determinism, TwoRunsWriteByteIdenticalTimeseries) {
   const Scenario sc = test::load("bogie-27kmh-straight.yaml",
                                  {{"simulation.duration", "0.5 s"},
