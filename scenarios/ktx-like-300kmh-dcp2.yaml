@@ -197,47 +197,47 @@ instrument_rate: 1000 Hz
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g), DCP peak force +-15 %.
 expect:
   max_lateral_deviation:
-    - {point: car_1.wheelset_1, min: 385 mm, max: 481 mm}
-    - {point: car_1.wheelset_2, min: 379 mm, max: 474 mm}
-    - {point: car_1.wheelset_3, min: 397 mm, max: 496 mm}
-    - {point: car_1.wheelset_4, min: 381 mm, max: 477 mm}
+    - {point: car_1.wheelset_1, min: 369 mm, max: 462 mm}
+    - {point: car_1.wheelset_2, min: 348 mm, max: 436 mm}
+    - {point: car_1.wheelset_3, min: 440 mm, max: 549 mm}
+    - {point: car_1.wheelset_4, min: 388 mm, max: 486 mm}
     - {point: car_2.wheelset_1, min: 334 mm, max: 420 mm}
     - {point: car_2.wheelset_2, min: 310 mm, max: 390 mm}
-    - {point: car_2.wheelset_3, min: 348 mm, max: 437 mm}
+    - {point: car_2.wheelset_3, min: 349 mm, max: 437 mm}
     - {point: car_2.wheelset_4, min: 332 mm, max: 417 mm}
-    - {point: car_3.wheelset_3, min: 352 mm, max: 441 mm}
-    - {point: car_3.wheelset_4, min: 362 mm, max: 454 mm}
-    - {point: car_4.wheelset_3, min: 390 mm, max: 488 mm}
-    - {point: car_4.wheelset_4, min: 384 mm, max: 481 mm}
-    - {point: car_5.wheelset_3, min: 410 mm, max: 512 mm}
-    - {point: car_5.wheelset_4, min: 323 mm, max: 406 mm}
-    - {point: car_1.body.front, min: 362 mm, max: 453 mm}
-    - {point: car_1.body.centre, min: 379 mm, max: 474 mm}
-    - {point: car_1.body.rear, min: 406 mm, max: 507 mm}
-    - {point: car_2.body.front, min: 302 mm, max: 381 mm}
+    - {point: car_3.wheelset_3, min: 354 mm, max: 444 mm}
+    - {point: car_3.wheelset_4, min: 362 mm, max: 453 mm}
+    - {point: car_4.wheelset_3, min: 393 mm, max: 491 mm}
+    - {point: car_4.wheelset_4, min: 379 mm, max: 474 mm}
+    - {point: car_5.wheelset_3, min: 416 mm, max: 520 mm}
+    - {point: car_5.wheelset_4, min: 337 mm, max: 423 mm}
+    - {point: car_1.body.front, min: 350 mm, max: 439 mm}
+    - {point: car_1.body.centre, min: 350 mm, max: 439 mm}
+    - {point: car_1.body.rear, min: 427 mm, max: 533 mm}
+    - {point: car_2.body.front, min: 302 mm, max: 380 mm}
     - {point: car_2.body.centre, min: 307 mm, max: 386 mm}
-    - {point: car_2.body.rear, min: 341 mm, max: 428 mm}
-    - {point: car_3.body.front, min: 404 mm, max: 504 mm}
-    - {point: car_3.body.centre, min: 372 mm, max: 465 mm}
-    - {point: car_3.body.rear, min: 368 mm, max: 461 mm}
-    - {point: car_4.body.front, min: 357 mm, max: 448 mm}
-    - {point: car_4.body.centre, min: 377 mm, max: 472 mm}
-    - {point: car_4.body.rear, min: 422 mm, max: 527 mm}
-    - {point: car_5.body.front, min: 455 mm, max: 567 mm}
-    - {point: car_5.body.centre, min: 456 mm, max: 568 mm}
-    - {point: car_5.body.rear, min: 472 mm, max: 587 mm}
+    - {point: car_2.body.rear, min: 343 mm, max: 430 mm}
+    - {point: car_3.body.front, min: 404 mm, max: 505 mm}
+    - {point: car_3.body.centre, min: 374 mm, max: 468 mm}
+    - {point: car_3.body.rear, min: 370 mm, max: 463 mm}
+    - {point: car_4.body.front, min: 359 mm, max: 449 mm}
+    - {point: car_4.body.centre, min: 380 mm, max: 476 mm}
+    - {point: car_4.body.rear, min: 418 mm, max: 522 mm}
+    - {point: car_5.body.front, min: 443 mm, max: 552 mm}
+    - {point: car_5.body.centre, min: 449 mm, max: 560 mm}
+    - {point: car_5.body.rear, min: 469 mm, max: 584 mm}
   peak_acceleration:
-    - {sensor: power_car, filter: butterworth-40Hz, axis: x, min: 0.07 g, max: 1.36 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: x, min: 0.04 g, max: 1.32 g}
     - {sensor: power_car, filter: butterworth-40Hz, axis: y, min: 0.19 g, max: 1.54 g}
     - {sensor: power_car, filter: butterworth-40Hz, axis: z, min: 0.00 g, max: 1.22 g}
     - {sensor: power_car, filter: butterworth-180Hz, axis: x, min: 0.27 g, max: 1.66 g}
     - {sensor: power_car, filter: butterworth-180Hz, axis: y, min: 0.55 g, max: 2.08 g}
     - {sensor: power_car, filter: butterworth-180Hz, axis: z, min: 0.27 g, max: 1.65 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 0.17 g, max: 1.51 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 0.16 g, max: 1.49 g}
     - {sensor: trailer_1, filter: butterworth-40Hz, axis: y, min: 0.63 g, max: 2.19 g}
     - {sensor: trailer_1, filter: butterworth-40Hz, axis: z, min: 2.30 g, max: 4.69 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 0.51 g, max: 2.02 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 0.45 g, max: 1.93 g}
     - {sensor: trailer_1, filter: butterworth-180Hz, axis: y, min: 1.81 g, max: 3.96 g}
     - {sensor: trailer_1, filter: butterworth-180Hz, axis: z, min: 4.93 g, max: 8.65 g}
-  dcp_peak_force: {min: 339 kN, max: 458 kN}
+  dcp_peak_force: {min: 296 kN, max: 401 kN}
   contained: false

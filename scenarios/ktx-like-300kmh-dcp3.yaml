@@ -201,47 +201,47 @@ instrument_rate: 1000 Hz
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g), DCP peak force +-15 %.
 expect:
   max_lateral_deviation:
-    - {point: car_1.wheelset_1, min: 244 mm, max: 309 mm}
-    - {point: car_1.wheelset_2, min: 162 mm, max: 209 mm}
-    - {point: car_1.wheelset_3, min: 320 mm, max: 402 mm}
-    - {point: car_1.wheelset_4, min: 209 mm, max: 267 mm}
-    - {point: car_2.wheelset_1, min: 337 mm, max: 422 mm}
-    - {point: car_2.wheelset_2, min: 318 mm, max: 400 mm}
-    - {point: car_2.wheelset_3, min: 323 mm, max: 406 mm}
-    - {point: car_2.wheelset_4, min: 308 mm, max: 387 mm}
-    - {point: car_3.wheelset_3, min: 317 mm, max: 398 mm}
-    - {point: car_3.wheelset_4, min: 311 mm, max: 391 mm}
-    - {point: car_4.wheelset_3, min: 326 mm, max: 410 mm}
-    - {point: car_4.wheelset_4, min: 324 mm, max: 407 mm}
-    - {point: car_5.wheelset_3, min: 314 mm, max: 394 mm}
-    - {point: car_5.wheelset_4, min: 297 mm, max: 374 mm}
-    - {point: car_1.body.front, min: 150 mm, max: 195 mm}
-    - {point: car_1.body.centre, min: 180 mm, max: 231 mm}
-    - {point: car_1.body.rear, min: 254 mm, max: 322 mm}
-    - {point: car_2.body.front, min: 303 mm, max: 381 mm}
-    - {point: car_2.body.centre, min: 249 mm, max: 315 mm}
-    - {point: car_2.body.rear, min: 287 mm, max: 362 mm}
-    - {point: car_3.body.front, min: 229 mm, max: 291 mm}
-    - {point: car_3.body.centre, min: 221 mm, max: 281 mm}
-    - {point: car_3.body.rear, min: 255 mm, max: 323 mm}
-    - {point: car_4.body.front, min: 228 mm, max: 290 mm}
-    - {point: car_4.body.centre, min: 229 mm, max: 291 mm}
-    - {point: car_4.body.rear, min: 276 mm, max: 348 mm}
-    - {point: car_5.body.front, min: 262 mm, max: 331 mm}
-    - {point: car_5.body.centre, min: 162 mm, max: 209 mm}
-    - {point: car_5.body.rear, min: 216 mm, max: 276 mm}
+    - {point: car_1.wheelset_1, min: 332 mm, max: 417 mm}
+    - {point: car_1.wheelset_2, min: 267 mm, max: 338 mm}
+    - {point: car_1.wheelset_3, min: 319 mm, max: 401 mm}
+    - {point: car_1.wheelset_4, min: 265 mm, max: 335 mm}
+    - {point: car_2.wheelset_1, min: 337 mm, max: 423 mm}
+    - {point: car_2.wheelset_2, min: 322 mm, max: 405 mm}
+    - {point: car_2.wheelset_3, min: 326 mm, max: 409 mm}
+    - {point: car_2.wheelset_4, min: 307 mm, max: 386 mm}
+    - {point: car_3.wheelset_3, min: 329 mm, max: 413 mm}
+    - {point: car_3.wheelset_4, min: 310 mm, max: 389 mm}
+    - {point: car_4.wheelset_3, min: 325 mm, max: 408 mm}
+    - {point: car_4.wheelset_4, min: 321 mm, max: 403 mm}
+    - {point: car_5.wheelset_3, min: 344 mm, max: 431 mm}
+    - {point: car_5.wheelset_4, min: 322 mm, max: 405 mm}
+    - {point: car_1.body.front, min: 189 mm, max: 242 mm}
+    - {point: car_1.body.centre, min: 199 mm, max: 254 mm}
+    - {point: car_1.body.rear, min: 209 mm, max: 267 mm}
+    - {point: car_2.body.front, min: 301 mm, max: 380 mm}
+    - {point: car_2.body.centre, min: 243 mm, max: 308 mm}
+    - {point: car_2.body.rear, min: 285 mm, max: 359 mm}
+    - {point: car_3.body.front, min: 235 mm, max: 298 mm}
+    - {point: car_3.body.centre, min: 221 mm, max: 282 mm}
+    - {point: car_3.body.rear, min: 262 mm, max: 332 mm}
+    - {point: car_4.body.front, min: 240 mm, max: 305 mm}
+    - {point: car_4.body.centre, min: 193 mm, max: 247 mm}
+    - {point: car_4.body.rear, min: 257 mm, max: 325 mm}
+    - {point: car_5.body.front, min: 253 mm, max: 320 mm}
+    - {point: car_5.body.centre, min: 164 mm, max: 212 mm}
+    - {point: car_5.body.rear, min: 231 mm, max: 294 mm}
   peak_acceleration:
-    - {sensor: power_car, filter: butterworth-40Hz, axis: x, min: 0.20 g, max: 1.55 g}
-    - {sensor: power_car, filter: butterworth-40Hz, axis: y, min: 0.01 g, max: 1.26 g}
-    - {sensor: power_car, filter: butterworth-40Hz, axis: z, min: 1.25 g, max: 3.13 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: x, min: 0.61 g, max: 2.16 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: y, min: 0.01 g, max: 1.26 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: z, min: 3.71 g, max: 6.82 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 0.40 g, max: 1.86 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: y, min: 0.74 g, max: 2.36 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: x, min: 0.34 g, max: 1.76 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: y, min: 0.12 g, max: 1.43 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: z, min: 2.10 g, max: 4.39 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: x, min: 3.41 g, max: 6.37 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: y, min: 0.33 g, max: 1.75 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: z, min: 10.66 g, max: 17.24 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 0.43 g, max: 1.89 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: y, min: 0.72 g, max: 2.34 g}
     - {sensor: trailer_1, filter: butterworth-40Hz, axis: z, min: 3.64 g, max: 6.71 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 3.23 g, max: 6.10 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: y, min: 1.58 g, max: 3.62 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: z, min: 19.49 g, max: 30.48 g}
-  dcp_peak_force: {min: 270 kN, max: 365 kN}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 3.26 g, max: 6.14 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: y, min: 1.44 g, max: 3.41 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: z, min: 19.53 g, max: 30.54 g}
+  dcp_peak_force: {min: 246 kN, max: 333 kN}
   contained: false

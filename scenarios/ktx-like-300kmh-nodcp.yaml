@@ -190,44 +190,44 @@ expect:
   max_lateral_deviation:
     - {point: car_1.wheelset_1, min: 617 mm, max: 766 mm}
     - {point: car_1.wheelset_2, min: 700 mm, max: 867 mm}
-    - {point: car_1.wheelset_3, min: 805 mm, max: 994 mm}
-    - {point: car_1.wheelset_4, min: 807 mm, max: 997 mm}
+    - {point: car_1.wheelset_3, min: 804 mm, max: 993 mm}
+    - {point: car_1.wheelset_4, min: 805 mm, max: 995 mm}
     - {point: car_2.wheelset_1, min: 806 mm, max: 996 mm}
     - {point: car_2.wheelset_2, min: 805 mm, max: 996 mm}
     - {point: car_2.wheelset_3, min: 803 mm, max: 992 mm}
-    - {point: car_2.wheelset_4, min: 803 mm, max: 993 mm}
-    - {point: car_3.wheelset_3, min: 541 mm, max: 673 mm}
-    - {point: car_3.wheelset_4, min: 568 mm, max: 705 mm}
-    - {point: car_4.wheelset_3, min: 539 mm, max: 670 mm}
-    - {point: car_4.wheelset_4, min: 563 mm, max: 699 mm}
-    - {point: car_5.wheelset_3, min: 630 mm, max: 781 mm}
-    - {point: car_5.wheelset_4, min: 527 mm, max: 655 mm}
-    - {point: car_1.body.front, min: 612 mm, max: 759 mm}
-    - {point: car_1.body.centre, min: 656 mm, max: 813 mm}
-    - {point: car_1.body.rear, min: 942 mm, max: 1163 mm}
-    - {point: car_2.body.front, min: 823 mm, max: 1017 mm}
-    - {point: car_2.body.centre, min: 823 mm, max: 1017 mm}
-    - {point: car_2.body.rear, min: 840 mm, max: 1038 mm}
-    - {point: car_3.body.front, min: 854 mm, max: 1055 mm}
-    - {point: car_3.body.centre, min: 705 mm, max: 873 mm}
-    - {point: car_3.body.rear, min: 558 mm, max: 694 mm}
-    - {point: car_4.body.front, min: 566 mm, max: 703 mm}
-    - {point: car_4.body.centre, min: 528 mm, max: 656 mm}
-    - {point: car_4.body.rear, min: 493 mm, max: 614 mm}
-    - {point: car_5.body.front, min: 619 mm, max: 767 mm}
-    - {point: car_5.body.centre, min: 640 mm, max: 794 mm}
-    - {point: car_5.body.rear, min: 662 mm, max: 820 mm}
+    - {point: car_2.wheelset_4, min: 804 mm, max: 993 mm}
+    - {point: car_3.wheelset_3, min: 548 mm, max: 681 mm}
+    - {point: car_3.wheelset_4, min: 604 mm, max: 749 mm}
+    - {point: car_4.wheelset_3, min: 485 mm, max: 604 mm}
+    - {point: car_4.wheelset_4, min: 573 mm, max: 711 mm}
+    - {point: car_5.wheelset_3, min: 578 mm, max: 717 mm}
+    - {point: car_5.wheelset_4, min: 525 mm, max: 653 mm}
+    - {point: car_1.body.front, min: 622 mm, max: 771 mm}
+    - {point: car_1.body.centre, min: 657 mm, max: 814 mm}
+    - {point: car_1.body.rear, min: 937 mm, max: 1156 mm}
+    - {point: car_2.body.front, min: 814 mm, max: 1006 mm}
+    - {point: car_2.body.centre, min: 822 mm, max: 1016 mm}
+    - {point: car_2.body.rear, min: 836 mm, max: 1032 mm}
+    - {point: car_3.body.front, min: 848 mm, max: 1047 mm}
+    - {point: car_3.body.centre, min: 709 mm, max: 878 mm}
+    - {point: car_3.body.rear, min: 585 mm, max: 727 mm}
+    - {point: car_4.body.front, min: 589 mm, max: 732 mm}
+    - {point: car_4.body.centre, min: 544 mm, max: 676 mm}
+    - {point: car_4.body.rear, min: 499 mm, max: 621 mm}
+    - {point: car_5.body.front, min: 638 mm, max: 791 mm}
+    - {point: car_5.body.centre, min: 648 mm, max: 803 mm}
+    - {point: car_5.body.rear, min: 660 mm, max: 818 mm}
   peak_acceleration:
     - {sensor: power_car, filter: butterworth-40Hz, axis: x, min: 1.12 g, max: 2.92 g}
-    - {sensor: power_car, filter: butterworth-40Hz, axis: y, min: 0.97 g, max: 2.70 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: y, min: 1.04 g, max: 2.81 g}
     - {sensor: power_car, filter: butterworth-40Hz, axis: z, min: 3.10 g, max: 5.89 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: x, min: 1.58 g, max: 3.61 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: y, min: 2.50 g, max: 4.99 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: x, min: 1.66 g, max: 3.74 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: y, min: 2.66 g, max: 5.24 g}
     - {sensor: power_car, filter: butterworth-180Hz, axis: z, min: 3.84 g, max: 7.01 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 0.42 g, max: 1.88 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 0.44 g, max: 1.91 g}
     - {sensor: trailer_1, filter: butterworth-40Hz, axis: y, min: 1.63 g, max: 3.70 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: z, min: 2.39 g, max: 4.84 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 0.53 g, max: 2.05 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: z, min: 2.32 g, max: 4.74 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 0.55 g, max: 2.07 g}
     - {sensor: trailer_1, filter: butterworth-180Hz, axis: y, min: 1.66 g, max: 3.74 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: z, min: 3.98 g, max: 7.23 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: z, min: 4.42 g, max: 7.87 g}
   contained: true

@@ -124,25 +124,25 @@ instruments:
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g), DCP peak force +-15 %.
 expect:
   max_lateral_deviation:
-    - {point: wheelset_1, min: 890 mm, max: 1099 mm}
-    - {point: wheelset_2, min: 920 mm, max: 1136 mm}
+    - {point: wheelset_1, min: 888 mm, max: 1097 mm}
+    - {point: wheelset_2, min: 901 mm, max: 1113 mm}
     - {point: wheelset_3, min: 887 mm, max: 1095 mm}
-    - {point: wheelset_4, min: 882 mm, max: 1089 mm}
-    - {point: body.front, min: 1220 mm, max: 1503 mm}
-    - {point: body.centre, min: 1150 mm, max: 1417 mm}
-    - {point: body.rear, min: 1181 mm, max: 1454 mm}
+    - {point: wheelset_4, min: 905 mm, max: 1118 mm}
+    - {point: body.front, min: 1229 mm, max: 1514 mm}
+    - {point: body.centre, min: 1178 mm, max: 1451 mm}
+    - {point: body.rear, min: 1224 mm, max: 1507 mm}
   peak_acceleration:
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 5.89 g, max: 10.09 g}
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 12.59 g, max: 20.14 g}
-    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 4.60 g, max: 8.16 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: x, min: 18.79 g, max: 29.43 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: y, min: 26.68 g, max: 41.26 g}
-    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 15.72 g, max: 24.83 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 8.20 g, max: 13.55 g}
-    - {sensor: body, filter: butterworth-40Hz, axis: y, min: 8.37 g, max: 13.81 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: x, min: 8.40 g, max: 13.85 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: y, min: 12.91 g, max: 20.61 g}
+    - {sensor: bolster_1, filter: butterworth-40Hz, axis: z, min: 4.44 g, max: 7.91 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: x, min: 34.69 g, max: 53.28 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: y, min: 34.46 g, max: 52.93 g}
+    - {sensor: bolster_1, filter: butterworth-180Hz, axis: z, min: 16.27 g, max: 25.66 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: x, min: 7.50 g, max: 12.50 g}
+    - {sensor: body, filter: butterworth-40Hz, axis: y, min: 9.05 g, max: 14.83 g}
     - {sensor: body, filter: butterworth-40Hz, axis: z, min: 4.16 g, max: 7.49 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: x, min: 14.50 g, max: 23.00 g}
-    - {sensor: body, filter: butterworth-180Hz, axis: y, min: 11.22 g, max: 18.09 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: x, min: 17.01 g, max: 26.77 g}
+    - {sensor: body, filter: butterworth-180Hz, axis: y, min: 15.68 g, max: 24.77 g}
     - {sensor: body, filter: butterworth-180Hz, axis: z, min: 10.90 g, max: 17.60 g}
   dcp_peak_force: {min: 31 kN, max: 43 kN}
   contained: false

@@ -63,6 +63,42 @@ bool is_vehicle(const btCollisionObject* o) {
   return k == ObjectKind::wheelset || k == ObjectKind::frame || k == ObjectKind::body;
 }
 
+// Area [m^2] of a disk of radius r lying in a vertical plane between two
+// heights, given as the disk centre's height above each (`above_top`
+// above the upper one, `above_bottom` above the lower one).
+double disk_between(double r, double above_top, double above_bottom) {
+  // The part of the disk beyond a chord at signed distance h from the centre.
+  auto beyond = [r](double h) {
+    h = std::clamp(h, -r, r);
+    return r * r * std::acos(h / r) - h * std::sqrt(r * r - h * h);
+  };
+  return std::max(0.0, beyond(above_top) - beyond(above_bottom));
+}
+
+// Area [m^2] over which a box part's face pressed flat on a face of the
+// target box (world pose `target`, half extents `target_half`) bears: the
+// overlap, in the face's plane, of the target's face and the part's
+// extent there (the part's box, centre `centre`, axes `axes`, half extents
+// `half`, bounded along the target's axes: exact for aligned boxes, larger
+// when the part is turned about the normal).
+double face_overlap(const Vec3& centre, const Mat3& axes, const Vec3& half, const btTransform& target,
+                    const Vec3& target_half, const Vec3& normal) {
+  const Mat3 to_target = to_eigen(target.getBasis()).transpose();
+  const Vec3 c = to_eigen(target.invXform(to_bt(centre)));
+  const Mat3 a = to_target * axes;
+  const Vec3 n = to_target * normal;
+  int face = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(n[k]) > std::abs(n[face])) face = k;
+  double area = 1;
+  for (int i = 0; i < 3; ++i) {
+    if (i == face) continue;
+    const double reach = a.row(i).cwiseAbs().dot(half);
+    area *= std::max(0.0, std::min(c[i] + reach, target_half[i]) - std::max(c[i] - reach, -target_half[i]));
+  }
+  return area;
+}
+
 }  // namespace
 
 bool World::Impl::impact_pair(const btCollisionObject* a, const btCollisionObject* b) {
@@ -88,6 +124,7 @@ void World::Impl::describe_contact_parts(int body, const std::vector<ScenePart>&
       s.width = 2 * p.half_extents.y();  // along the axle (body y)
     } else {
       s.width = 2 * p.half_extents.minCoeff();
+      s.half = p.half_extents;
     }
     out.push_back(s);
   }
@@ -226,7 +263,11 @@ void World::Impl::apply_impacts() {
         const double chord = below > 0 ? 2 * std::sqrt(std::max(0.0, shape.radius * shape.radius - below * below))
                                        : 2 * shape.radius;
         cs.width = std::min(chord, double(hi.x() - lo.x()));  // no longer than the target along the disk
-        flat = !at_edge;
+        // Flat on the face, the disk bears where it overlaps the face:
+        // between the target's top and bottom, no longer than the target.
+        cs.area = std::min(disk_between(shape.radius, centre.z() - hi.z(), centre.z() - lo.z()),
+                           double(hi.x() - lo.x()) * double(hi.z() - lo.z()));
+        flat = !at_edge && cs.area > 0;
       } else {
         // On an edge too: a rim pressed into an arris bears on the faces
         // beside it as the round rim sinks, as it does on a face.
@@ -234,7 +275,8 @@ void World::Impl::apply_impacts() {
       }
     } else {
       for (int k = 0; k < 3; ++k) flat = flat || std::abs(normal.dot(rp.col(k))) > 0.97;
-      flat = flat && !at_edge;
+      if (flat && !at_edge) cs.area = face_overlap(ps.position + rp * shape.offset, rp, shape.half, tt, half, normal);
+      flat = flat && !at_edge && cs.area > 0;
     }
     if (flat) cs.kind = impact::ContactShape::Kind::flat;
     const MaterialSpec& tm = *target.material;

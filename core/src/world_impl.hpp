@@ -133,6 +133,7 @@ struct PartShape {
   double radius = 0;           // [m] cylinder
   double width = 0;            // [m] cylinder: along its axis; box: its smallest dimension
   Vec3 offset = Vec3::Zero();  // in the body's frame
+  Vec3 half = Vec3::Zero();    // [m] box: half extents in the body's frame
 };
 
 // A load-cell segment of a DCP wall: a block on its anchorage that moves

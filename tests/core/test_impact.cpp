@@ -30,6 +30,9 @@ TEST(Crushing, AreaGrowsWithDepthAsTheGeometrySays) {
   EXPECT_DOUBLE_EQ(contact_area(rim, 0.004), 2 * kWidth * std::sqrt(2 * kRadius * 0.004));
   EXPECT_EQ(contact_area(edge, -0.001), 0.0);
   EXPECT_TRUE(std::isinf(contact_area({ContactShape::Kind::flat, kWidth, 0}, 0.001)));
+  // A flat face bears on the faces' overlap, whatever the depth.
+  EXPECT_DOUBLE_EQ(contact_area({ContactShape::Kind::flat, kWidth, 0, 0.02}, 0.001), 0.02);
+  EXPECT_DOUBLE_EQ(contact_area({ContactShape::Kind::flat, kWidth, 0, 0.02}, 0.01), 0.02);
 }
 
 // A wheel pressed into a sleeper's edge and let go, as in a drop: the force
@@ -73,12 +76,20 @@ TEST(Crushing, LoadingPastTheLimitCrushesAndUnloadingGivesBackLess) {
   EXPECT_EQ(again.permanent, kept);
 }
 
-TEST(Crushing, AFlatFaceStaysElastic) {
-  const ContactShape flat{ContactShape::Kind::flat, kWidth, 0};
+TEST(Crushing, AFlatFaceIsElasticUpToTheStrengthOverTheOverlap) {
+  // 0.02 m^2 of overlap: elastic below f_ck A, then it crushes at f_ck A,
+  // the part sinking on, and unloads elastically from the dent.
+  const ContactShape flat{ContactShape::Kind::flat, kWidth, 0, 0.02};
+  const double k = 1e9, limit = kFck * 0.02;
   CrushingState st;
-  EXPECT_DOUBLE_EQ(crushing_force(flat, 0.001, 1e9, kFck, st), 1e6);
+  EXPECT_DOUBLE_EQ(crushing_force(flat, 0.0005, k, kFck, st), 0.5e6);
   EXPECT_EQ(st.permanent, 0.0);
+  EXPECT_DOUBLE_EQ(crushing_force(flat, 0.01, k, kFck, st), limit);
+  EXPECT_NEAR(st.permanent, 0.01 - limit / k, 1e-15);
+  EXPECT_GT(st.dissipated, 0.0);
+  EXPECT_NEAR(crushing_force(flat, st.permanent + 0.0002, k, kFck, st), 0.2e6, 1e-6);
 }
+
 
 // A quasi-static push on a DCP segment: the anchorage's stiffness up to its
 // strength, then yielding, softening to the residual, unloading elastically.
@@ -147,13 +158,14 @@ double impact_by_steps(const ContactShape& shape, double m, double v, double k, 
 }
 
 TEST(Crushing, AResolvedElasticImpactDoesNotDependOnTheStep) {
-  // A 1000 kg part's flat face onto a concrete face at 3 m/s: the contact
-  // (k ~ 1e10 N/m) rings for under a millisecond, shorter than the steps
-  // below. The impulse and the rebound are those of the law stepped at
+  // A 1000 kg part's flat face (0.5 m square) onto a concrete face at
+  // 3 m/s: the contact (k ~ 1e10 N/m) rings for under a millisecond,
+  // shorter than the steps below, and its peak (v sqrt(k m), some 9 MN)
+  // stays under f_ck times the overlap (12.5 MN): elastic. The impulse and the rebound are those of the law stepped at
   // 1 us (the reference; its rebound is e v less the contact's end once
   // the damper would pull, within 2 %), at every step.
   const double m = 1000, v = 3, e = 0.8;
-  const ContactShape flat{ContactShape::Kind::flat, 0.5, 0};
+  const ContactShape flat{ContactShape::Kind::flat, 0.5, 0, 0.25};
   const double k = elastic_stiffness(concrete_steel_modulus(), flat.width);
   ASSERT_GT(std::sqrt(k / m) * 0.125e-3, 0.3);  // unresolved by even the finest step
   const double c = 2 * damping_ratio(e) * std::sqrt(k * m);
@@ -169,7 +181,7 @@ TEST(Crushing, AResolvedElasticImpactDoesNotDependOnTheStep) {
     EXPECT_NEAR(impulse, ref_impulse, 0.005 * ref_impulse) << "dt " << dt;
     EXPECT_NEAR(rebound, ref_rebound, 0.005 * ref_rebound) << "dt " << dt;
     EXPECT_NEAR(peak, ref_peak, 0.01 * ref_peak) << "dt " << dt;
-    EXPECT_DOUBLE_EQ(st.permanent, 0.0);  // a flat face does not crush
+    EXPECT_DOUBLE_EQ(st.permanent, 0.0);  // below the limit, a flat face does not crush
   }
 }
 
@@ -200,7 +212,7 @@ TEST(Crushing, AResolvedRestingContactCarriesTheLoad) {
   // A part resting on a face under gravity: the step's impulse is its
   // weight times dt, and it stays where it is.
   const double m = 1000, g = 9.81;
-  const ContactShape flat{ContactShape::Kind::flat, 0.5, 0};
+  const ContactShape flat{ContactShape::Kind::flat, 0.5, 0, 0.25};
   const double k = elastic_stiffness(concrete_steel_modulus(), flat.width);
   const double c = 2 * damping_ratio(0.8) * std::sqrt(k * m);
   CrushingState st;
@@ -213,4 +225,22 @@ TEST(Crushing, AResolvedRestingContactCarriesTheLoad) {
 }
 
 }  // namespace
+// A flat steel face striking a concrete face hard (a derailed wheelset's
+// side face thrown against a wall at 38 m/s, as at 300 km/h): the force
+// stays at the strength over the overlap, the strike's energy goes into
+// the dent, and almost none comes back.
+TEST(Crushing, AHardFlatStrikeCrushesOverTheOverlap) {
+  const double m = 350, v = 38, area = 0.05;
+  const ContactShape flat{ContactShape::Kind::flat, 0.67, 0, area};
+  const double k = elastic_stiffness(concrete_steel_modulus(), flat.width);
+  const double c = 2 * damping_ratio(0.8) * std::sqrt(k * m);
+  const double pressure = 3 * kFck;  // confined under a face
+  CrushingState st;
+  double rebound = 0, peak = 0;
+  impact_by_steps(flat, m, v, k, c, pressure, 0.5e-3, st, &rebound, &peak);
+  EXPECT_LE(peak, pressure * area * (1 + 1e-9));
+  EXPECT_NEAR(st.permanent, 0.5 * m * v * v / (pressure * area), 0.02 * st.permanent);
+  EXPECT_LT(0.5 * m * rebound * rebound, 0.01 * 0.5 * m * v * v);
+}
+
 }  // namespace derail::impact

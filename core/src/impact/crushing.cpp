@@ -18,7 +18,8 @@ double effective_modulus(double e1, double nu1, double e2, double nu2) {
 
 double contact_area(const ContactShape& shape, double depth) {
   const double d = std::max(0.0, depth);
-  if (shape.kind == ContactShape::Kind::flat) return std::numeric_limits<double>::infinity();
+  if (shape.kind == ContactShape::Kind::flat)
+    return shape.area > 0 ? shape.area : std::numeric_limits<double>::infinity();
   if (shape.kind == ContactShape::Kind::curved_face)
     return 2 * shape.width * std::sqrt(2 * shape.radius * d);  // the chord at depth d, times the width
   return 2 * shape.width * d;  // a right-angled edge crushed to a flat 2 d wide

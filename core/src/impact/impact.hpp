@@ -10,8 +10,8 @@
 //  - the crushing contact law (crushing.cpp): elastic stiffness from the
 //    moduli and the contact's width, a pressure limit (the weaker
 //    material's strength, confined on a face) over a contact area that
-//    grows with the indentation (an edge, or a curved steel face; a flat
-//    face pressed flat onto a face stays elastic),
+//    grows with the indentation (an edge, or a curved steel face) or is
+//    the faces' overlap (a flat face pressed flat onto a face),
 //    permanent indentation, elastic unloading, the elastic branch damped
 //    to a coefficient of restitution;
 //  - the anchorage law of a DCP segment (anchorage.cpp): elastic up to its
@@ -30,11 +30,12 @@ struct ContactShape {
   enum class Kind {
     edge,         // an edge (of the concrete, or of a steel box part) crushed flat: A = 2 b d
     curved_face,  // a curved steel face (a wheel's rim) pressed into a face: A = 2 b sqrt(2 R d)
-    flat,         // a flat steel face pressed flat onto a face: their overlap bears, no crushing
+    flat,         // a flat steel face pressed flat onto a face: their overlap A bears it
   };
   Kind kind = Kind::edge;
   double width = 0;   // [m] b, the contact's length across the motion (the steel part's width)
   double radius = 0;  // [m] R, the curved face's radius (curved_face only)
+  double area = 0;    // [m^2] the faces' overlap (flat only; 0: unbounded)
 };
 
 // Contact area at indentation depth d [m^2].
