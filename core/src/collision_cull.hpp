@@ -12,8 +12,8 @@
 // plane across the axis must come within the radius of the axis. A pair it
 // cannot prove apart goes to Bullet's own convex-convex algorithm, unchanged,
 // unless (simulation.narrow_phase: closed_form) it is a contact on a box's
-// face or of the cylinder's side on a box's edge that the closed form of
-// derail/cylinder_cull.hpp proves exact (docs/model.md "The narrow phase").
+// face or edge that the closed form of derail/cylinder_contact.hpp proves
+// exact (docs/model.md "The narrow phase").
 #pragma once
 
 #include <memory>

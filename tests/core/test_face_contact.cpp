@@ -1,4 +1,4 @@
-// The cylinder-box contact in closed form (derail/cylinder_cull.hpp): where
+// The cylinder-box contact in closed form (derail/cylinder_contact.hpp): where
 // it answers, it must be what Bullet's own GJK and EPA find for the same two
 // rounded shapes, the distance of separated shapes and the penetration depth
 // of overlapping ones alike.
@@ -25,7 +25,7 @@
 #include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
 
 #include "../../core/src/collision_cull.hpp"
-#include "derail/cylinder_cull.hpp"
+#include "derail/cylinder_contact.hpp"
 #include "derail/world.hpp"
 #include "test_support.hpp"
 
