@@ -11,14 +11,14 @@
 
 namespace derail {
 
-// A cylinder's contact on a face of a box, both rounded by their margins as
-// Bullet's convex shapes are: each is its core (the shape shrunk by its
-// margin) swept by a ball of the margin's radius.
+// A cylinder's contact on a box (a face, an edge), both rounded by their
+// margins as Bullet's convex shapes are: each is its core (the shape shrunk
+// by its margin) swept by a ball of the margin's radius.
 struct FaceContact {
   enum class Feature { face, edge, rim_on_edge };
   Feature feature = Feature::face;  // the box's face, the cylinder's side on an edge, an end disk's rim on an edge
   double distance = 0;       // [m] signed; < 0: the penetration depth
-  Eigen::Vector3d normal;    // the face's outward normal
+  Eigen::Vector3d normal;    // out of the box, towards the cylinder
   Eigen::Vector3d on_box;    // the point on the box's surface
 };
 
