@@ -156,10 +156,10 @@ bool hull_apart(const btCollisionObjectWrapper* cyl, const btCollisionObjectWrap
 }
 
 // The contact of a cylinder on a box's face or edge in closed form
-// (cylinder_box_face_contact), given to the pair's manifold as GJK's would
+// (cylinder_box_contact), given to the pair's manifold as GJK's would
 // be: the point within Bullet's distance threshold is added, then the
 // manifold's points refreshed. False when GJK must decide.
-bool add_face_contact(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b, bool a_is_cylinder,
+bool add_closed_form_contact(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b, bool a_is_cylinder,
                       btPersistentManifold* manifold, btManifoldResult* result) {
   const btCollisionObjectWrapper* cyl = a_is_cylinder ? a : b;
   const btCollisionObjectWrapper* box = a_is_cylinder ? b : a;
@@ -171,7 +171,7 @@ bool add_face_contact(const btCollisionObjectWrapper* a, const btCollisionObject
   const btTransform rel = box->getWorldTransform().inverseTimes(cyl->getWorldTransform());
   const btVector3 axis = rel.getBasis().getColumn(up);
   const btVector3& box_core = bs->getHalfExtentsWithoutMargin();
-  const std::optional<FaceContact> c = cylinder_box_face_contact(
+  const std::optional<CylinderBoxContact> c = cylinder_box_contact(
       Eigen::Vector3d(box_core.x(), box_core.y(), box_core.z()), bs->getMargin(),
       Eigen::Vector3d(rel.getOrigin().x(), rel.getOrigin().y(), rel.getOrigin().z()),
       Eigen::Vector3d(axis.x(), axis.y(), axis.z()), core[(up + 1) % 3], core[up], cs->getMargin());
@@ -193,7 +193,7 @@ bool add_face_contact(const btCollisionObjectWrapper* a, const btCollisionObject
 class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
  public:
   using btConvexConvexAlgorithm::btConvexConvexAlgorithm;
-  bool face_contacts_ = false;  // simulation.narrow_phase: closed_form
+  bool closed_form_ = false;  // simulation.narrow_phase: closed_form
 
   void processCollision(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b,
                         const btDispatcherInfo& info, btManifoldResult* result) override {
@@ -217,10 +217,10 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
     }
     // A face's or an edge's contact in closed form once the pair has its
     // manifold (the first contact goes through GJK, which makes it).
-    if (face_contacts_) {
+    if (closed_form_) {
       btManifoldArray manifolds;
       getAllContactManifolds(manifolds);
-      if (manifolds.size() == 1 && add_face_contact(a, b, a_is_cylinder, manifolds[0], result)) return;
+      if (manifolds.size() == 1 && add_closed_form_contact(a, b, a_is_cylinder, manifolds[0], result)) return;
     }
     btConvexConvexAlgorithm::processCollision(a, b, info, result);
   }
@@ -232,14 +232,14 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
 
 struct CulledCreateFunc : public btCollisionAlgorithmCreateFunc {
   btConvexPenetrationDepthSolver* solver = nullptr;
-  bool face_contacts = false;
+  bool closed_form = false;
   btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
                                                  const btCollisionObjectWrapper* a,
                                                  const btCollisionObjectWrapper* b) override {
     // Bullet's defaults for convex pairs: no perturbation.
     void* mem = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(CulledConvexAlgorithm));
     auto* algorithm = new (mem) CulledConvexAlgorithm(ci.m_manifold, ci, a, b, solver, 0, 3);
-    algorithm->face_contacts_ = face_contacts;
+    algorithm->closed_form_ = closed_form;
     return algorithm;
   }
 };
@@ -258,7 +258,7 @@ CollisionCull::CollisionCull() : impl_(std::make_unique<Impl>()) {
 CollisionCull::~CollisionCull() = default;
 
 void CollisionCull::install(btCollisionDispatcher& dispatcher, bool closed_form) {
-  impl_->create.face_contacts = closed_form;
+  impl_->create.closed_form = closed_form;
   for (int other : {BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE}) {
     dispatcher.registerCollisionCreateFunc(CYLINDER_SHAPE_PROXYTYPE, other, &impl_->create);
     dispatcher.registerCollisionCreateFunc(other, CYLINDER_SHAPE_PROXYTYPE, &impl_->create);

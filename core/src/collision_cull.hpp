@@ -36,7 +36,7 @@ class CollisionCull {
   // Routes cylinder-box and cylinder-convex-hull pairs (both orders) of the
   // dispatcher through the test; with `closed_form`, a cylinder's contact
   // on a box's face or edge is then found in closed form where that is
-  // exact (cylinder_box_face_contact), GJK finding the rest. Call before any
+  // exact (cylinder_box_contact), GJK finding the rest. Call before any
   // collision object exists.
   void install(btCollisionDispatcher& dispatcher, bool closed_form);
 

@@ -10,6 +10,23 @@ namespace derail {
 
 namespace {
 
+// The box edge parallel to axis k where the two faces turned towards the
+// cylinder's centre meet: the other axes i, j, the faces' signs along them,
+// and the edge's middle.
+struct FacingEdge {
+  int i, j;
+  Eigen::Vector3d side, mid;
+};
+
+FacingEdge facing_edge(int k, const Eigen::Vector3d& box_core, const Eigen::Vector3d& centre) {
+  FacingEdge e{(k + 1) % 3, (k + 2) % 3, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  for (int a : {e.i, e.j}) {
+    e.side[a] = centre[a] >= 0 ? 1.0 : -1.0;
+    e.mid[a] = e.side[a] * box_core[a];
+  }
+  return e;
+}
+
 // The contact of the cylinder's side on the box's edge `k` (parallel to
 // axis k, where the faces turned towards the cylinder's centre meet), when
 // it certainly is that contact: the common perpendicular of the edge and
@@ -19,16 +36,13 @@ namespace {
 // its distance to the ends. The distance along it is then exact: its plane
 // through the edge supports the box and touches the cylinder's side (apart),
 // and a point of the box lies that deep inside the cylinder (penetrating).
-std::optional<FaceContact> edge_contact(int k, const Eigen::Vector3d& box_core, double box_margin,
-                                        const Eigen::Vector3d& centre, const Eigen::Vector3d& axis, double radius,
-                                        double half_height, double cylinder_margin) {
-  const int i = (k + 1) % 3, j = (k + 2) % 3;
-  Eigen::Vector3d side = Eigen::Vector3d::Zero();
-  side[i] = centre[i] >= 0 ? 1.0 : -1.0;
-  side[j] = centre[j] >= 0 ? 1.0 : -1.0;
-  Eigen::Vector3d mid = Eigen::Vector3d::Zero();  // the edge's middle
-  mid[i] = side[i] * box_core[i];
-  mid[j] = side[j] * box_core[j];
+std::optional<CylinderBoxContact> edge_contact(int k, const Eigen::Vector3d& box_core, double box_margin,
+                                               const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                                               double radius, double half_height, double cylinder_margin) {
+  const FacingEdge edge = facing_edge(k, box_core, centre);
+  const int i = edge.i, j = edge.j;
+  const Eigen::Vector3d& side = edge.side;
+  const Eigen::Vector3d& mid = edge.mid;
   // Closest points of the edge's line (mid + t e_k) and the axis (centre + s axis).
   const Eigen::Vector3d r = mid - centre;
   const double b = axis[k], d = r[k], e = axis.dot(r);
@@ -55,8 +69,8 @@ std::optional<FaceContact> edge_contact(int k, const Eigen::Vector3d& box_core, 
     const double axial = (on_edge + box_margin * n - centre).dot(axis);
     if (std::abs(axial) > half_height - std::max(0.0, radius - radial)) return std::nullopt;
   }
-  FaceContact c;
-  c.feature = FaceContact::Feature::edge;
+  CylinderBoxContact c;
+  c.feature = CylinderBoxContact::Feature::edge;
   c.distance = distance;
   c.normal = n;
   c.on_box = on_edge + box_margin * n;
@@ -71,15 +85,13 @@ std::optional<FaceContact> edge_contact(int k, const Eigen::Vector3d& box_core, 
 // between its end face and its side at that point. The plane across that
 // direction then supports both cores, so their distance is exact, and the
 // rounded shapes' distance is that less both margins.
-std::optional<FaceContact> rim_edge_contact(int k, const Eigen::Vector3d& box_core, double box_margin,
-                                            const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
-                                            double radius, double half_height, double cylinder_margin) {
-  const int i = (k + 1) % 3, j = (k + 2) % 3;
-  Eigen::Vector3d side = Eigen::Vector3d::Zero(), mid = Eigen::Vector3d::Zero();
-  side[i] = centre[i] >= 0 ? 1.0 : -1.0;
-  side[j] = centre[j] >= 0 ? 1.0 : -1.0;
-  mid[i] = side[i] * box_core[i];
-  mid[j] = side[j] * box_core[j];
+std::optional<CylinderBoxContact> rim_edge_contact(int k, const Eigen::Vector3d& box_core, double box_margin,
+                                                   const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                                                   double radius, double half_height, double cylinder_margin) {
+  const FacingEdge edge = facing_edge(k, box_core, centre);
+  const int i = edge.i, j = edge.j;
+  const Eigen::Vector3d& side = edge.side;
+  const Eigen::Vector3d& mid = edge.mid;
   const double end = (mid - centre).dot(axis) >= 0 ? 1.0 : -1.0;  // the end disk towards the edge
   const Eigen::Vector3d rim_centre = centre + end * half_height * axis;
   // An orthonormal pair across the axis.
@@ -122,8 +134,8 @@ std::optional<FaceContact> rim_edge_contact(int k, const Eigen::Vector3d& box_co
   // normal cone (the end face's normal and the side's, both outward).
   if (std::abs(n.dot(tangent)) > 1e-9 || n[i] * side[i] < 0 || n[j] * side[j] < 0) return std::nullopt;
   if (-n.dot(end * axis) < 0 || -n.dot(radial) < 0) return std::nullopt;
-  FaceContact c;
-  c.feature = FaceContact::Feature::rim_on_edge;
+  CylinderBoxContact c;
+  c.feature = CylinderBoxContact::Feature::rim_on_edge;
   c.distance = gap - cylinder_margin - box_margin;
   c.normal = n;
   c.on_box = on_edge + box_margin * n;
@@ -132,9 +144,9 @@ std::optional<FaceContact> rim_edge_contact(int k, const Eigen::Vector3d& box_co
 
 }  // namespace
 
-std::optional<FaceContact> cylinder_box_face_contact(const Eigen::Vector3d& box_core, double box_margin,
-                                                     const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
-                                                     double radius, double half_height, double cylinder_margin) {
+std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& box_core, double box_margin,
+                                                       const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                                                       double radius, double half_height, double cylinder_margin) {
   for (int i = 0; i < 3; ++i) {
     // The face turned towards the cylinder's centre, and the cylinder's
     // point furthest towards it (Bullet's support mapping: an end disk's
@@ -160,7 +172,7 @@ std::optional<FaceContact> cylinder_box_face_contact(const Eigen::Vector3d& box_
     const double inset = std::max(0.0, -distance - box_margin);
     const int j = (i + 1) % 3, k = (i + 2) % 3;
     if (std::abs(p[j]) > box_core[j] - inset || std::abs(p[k]) > box_core[k] - inset) continue;
-    FaceContact c;
+    CylinderBoxContact c;
     c.distance = distance;
     c.normal = Eigen::Vector3d::Zero();
     c.normal[i] = side;

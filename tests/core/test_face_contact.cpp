@@ -76,8 +76,8 @@ bool bullet_contact(const Case& c, double* distance, Eigen::Vector3d* normal) {
   return true;
 }
 
-std::optional<derail::FaceContact> closed_form(const Case& c) {
-  return derail::cylinder_box_face_contact(c.box_half - Eigen::Vector3d::Constant(kMargin), kMargin,
+std::optional<derail::CylinderBoxContact> closed_form(const Case& c) {
+  return derail::cylinder_box_contact(c.box_half - Eigen::Vector3d::Constant(kMargin), kMargin,
                                            c.cylinder.origin, c.cylinder.rotation.col(1),
                                            c.radius - kMargin, c.half_height - kMargin, kMargin);
 }
@@ -129,7 +129,7 @@ Case random_case(Rng& rng) {
 // The cores' distance of a rim and a box edge (both without margins) by
 // brute force: the rim sampled at 20 000 angles, refined by golden section
 // around the best, each point's distance to the edge segment.
-double rim_edge_distance(const Case& c, const derail::FaceContact& found) {
+double rim_edge_distance(const Case& c, const derail::CylinderBoxContact& found) {
   const Eigen::Vector3d a = c.cylinder.rotation.col(1);
   const Eigen::Vector3d half = c.box_half - Eigen::Vector3d::Constant(kMargin);
   const double r = c.radius - kMargin, h = c.half_height - kMargin;
@@ -175,7 +175,7 @@ TEST(FaceContact, AgreesWithGjkAndEpaWhereItAnswers) {
   double worst_apart = 0, worst_angle = 0, worst_epa = 0, worst_rim = 0, worst_rim_gjk = 0;
   for (int trial = 0; trial < trials; ++trial) {
     const Case c = random_case(rng);
-    const std::optional<derail::FaceContact> mine = closed_form(c);
+    const std::optional<derail::CylinderBoxContact> mine = closed_form(c);
     if (!mine) continue;
     double distance = 0;
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
@@ -183,7 +183,7 @@ TEST(FaceContact, AgreesWithGjkAndEpaWhereItAnswers) {
     ++answered;
     // GJK converges from above on the round rim: never closer.
     EXPECT_GT(distance, mine->distance - 1e-9) << "trial " << trial << ": Bullet closer";
-    if (mine->feature == derail::FaceContact::Feature::rim_on_edge) {
+    if (mine->feature == derail::CylinderBoxContact::Feature::rim_on_edge) {
       ++rims;
       const double reference = rim_edge_distance(c, *mine);
       worst_rim = std::max(worst_rim, std::abs(mine->distance - reference));
@@ -207,7 +207,7 @@ TEST(FaceContact, AgreesWithGjkAndEpaWhereItAnswers) {
       EXPECT_GT(parted, 0.5e-6) << "trial " << trial;
     }
     const double angle = std::acos(std::clamp(mine->normal.dot(normal.normalized()), -1.0, 1.0));
-    if (mine->feature != derail::FaceContact::Feature::rim_on_edge && std::abs(distance - mine->distance) < 1e-6 &&
+    if (mine->feature != derail::CylinderBoxContact::Feature::rim_on_edge && std::abs(distance - mine->distance) < 1e-6 &&
         std::abs(distance) > 1e-5)
       worst_angle = std::max(worst_angle, angle);
   }
@@ -229,7 +229,7 @@ TEST(FaceContact, TreadOnASleeperTopAndOnItsArris) {
   const Eigen::Vector3d axis = Eigen::Vector3d::UnitY();
   const double r = 0.43 - kMargin, h = 0.055 - kMargin;
   // Over the top, 3 mm deep: the top face, 3 mm.
-  auto top = derail::cylinder_box_face_contact(sleeper, kMargin, {0.05, 0.6, 0.11 + 0.43 - 0.003}, axis, r, h,
+  auto top = derail::cylinder_box_contact(sleeper, kMargin, {0.05, 0.6, 0.11 + 0.43 - 0.003}, axis, r, h,
                                                kMargin);
   ASSERT_TRUE(top);
   EXPECT_NEAR(top->distance, -0.003, 1e-12);
@@ -238,7 +238,7 @@ TEST(FaceContact, TreadOnASleeperTopAndOnItsArris) {
   // x = +0.14): the normal from the rounded arris to the axle's axis.
   const Eigen::Vector3d edge(0.14 - kMargin, 0.6, 0.11 - kMargin);
   const Eigen::Vector3d centre = edge + Eigen::Vector3d(0.3, 0, 0.3).normalized() * (0.43 + kMargin - 0.004);
-  auto arris = derail::cylinder_box_face_contact(sleeper, kMargin, centre, axis, r, h, kMargin);
+  auto arris = derail::cylinder_box_contact(sleeper, kMargin, centre, axis, r, h, kMargin);
   ASSERT_TRUE(arris);
   EXPECT_NEAR(arris->distance, -0.004, 1e-12);
   EXPECT_NEAR(arris->normal.x(), std::sqrt(0.5), 1e-12);
@@ -246,7 +246,7 @@ TEST(FaceContact, TreadOnASleeperTopAndOnItsArris) {
   // A yawed wheel's rim pressed as deep into the arris (the cores overlap)
   // is not answered: GJK and EPA decide.
   const Eigen::Vector3d yawed = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()) * axis;
-  EXPECT_FALSE(derail::cylinder_box_face_contact(sleeper, kMargin, centre, yawed, r, h, kMargin));
+  EXPECT_FALSE(derail::cylinder_box_contact(sleeper, kMargin, centre, yawed, r, h, kMargin));
 }
 
 // The derailments onto DCP Type 1 with the closed form (simulation.

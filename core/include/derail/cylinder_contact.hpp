@@ -14,7 +14,7 @@ namespace derail {
 // A cylinder's contact on a box (a face, an edge), both rounded by their
 // margins as Bullet's convex shapes are: each is its core (the shape shrunk
 // by its margin) swept by a ball of the margin's radius.
-struct FaceContact {
+struct CylinderBoxContact {
   enum class Feature { face, edge, rim_on_edge };
   Feature feature = Feature::face;  // the box's face, the cylinder's side on an edge, an end disk's rim on an edge
   double distance = 0;       // [m] signed; < 0: the penetration depth
@@ -33,8 +33,8 @@ struct FaceContact {
 // point), and no iteration is needed. Likewise, when proven, the side of
 // the cylinder on a box edge, and (cores apart) an end disk's rim on an
 // edge. Otherwise nullopt: GJK decides.
-std::optional<FaceContact> cylinder_box_face_contact(const Eigen::Vector3d& box_core, double box_margin,
-                                                     const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
-                                                     double radius, double half_height, double cylinder_margin);
+std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& box_core, double box_margin,
+                                                       const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                                                       double radius, double half_height, double cylinder_margin);
 
 }  // namespace derail

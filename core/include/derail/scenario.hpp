@@ -38,8 +38,9 @@ struct SimulationSpec {
   // How Bullet's narrow phase finds the contacts of the wheelsets'
   // cylinders on boxes (sleepers, walls, clamps, the device): "gjk", its
   // GJK and EPA for every pair; "closed_form", a contact on a box's face,
-  // or of a cylinder's side on a box's edge, in closed form where that is
-  // provably the exact distance or depth, GJK for the rest (docs/model.md).
+  // of a cylinder's side or (cores apart) rim on a box's edge, in closed
+  // form where that is provably the exact distance or depth, GJK for the
+  // rest (docs/model.md "The narrow phase").
   std::string narrow_phase = "gjk";
 };
 
