@@ -194,6 +194,20 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
  public:
   using btConvexConvexAlgorithm::btConvexConvexAlgorithm;
   bool closed_form_ = false;  // simulation.narrow_phase: closed_form
+  // The pair's manifold when this algorithm made it (closed_form: at once,
+  // so that the first contact too is found in closed form; Bullet's own
+  // algorithm makes its manifold at its first GJK and owns it).
+  btPersistentManifold* own_manifold_ = nullptr;
+  ~CulledConvexAlgorithm() override {
+    if (own_manifold_) m_dispatcher->releaseManifold(own_manifold_);
+  }
+  // Bullet's lists only the manifold it owns.
+  void getAllContactManifolds(btManifoldArray& manifolds) override {
+    if (own_manifold_)
+      manifolds.push_back(own_manifold_);
+    else
+      btConvexConvexAlgorithm::getAllContactManifolds(manifolds);
+  }
 
   void processCollision(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b,
                         const btDispatcherInfo& info, btManifoldResult* result) override {
@@ -215,8 +229,7 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
       }
       return;
     }
-    // A face's or an edge's contact in closed form once the pair has its
-    // manifold (the first contact goes through GJK, which makes it).
+    // A cylinder's contact on a box in closed form.
     if (closed_form_) {
       btManifoldArray manifolds;
       getAllContactManifolds(manifolds);
@@ -238,8 +251,12 @@ struct CulledCreateFunc : public btCollisionAlgorithmCreateFunc {
                                                  const btCollisionObjectWrapper* b) override {
     // Bullet's defaults for convex pairs: no perturbation.
     void* mem = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(CulledConvexAlgorithm));
-    auto* algorithm = new (mem) CulledConvexAlgorithm(ci.m_manifold, ci, a, b, solver, 0, 3);
+    btPersistentManifold* own = nullptr;
+    if (closed_form && !ci.m_manifold)
+      own = ci.m_dispatcher1->getNewManifold(a->getCollisionObject(), b->getCollisionObject());
+    auto* algorithm = new (mem) CulledConvexAlgorithm(own ? own : ci.m_manifold, ci, a, b, solver, 0, 3);
     algorithm->closed_form_ = closed_form;
+    algorithm->own_manifold_ = own;
     return algorithm;
   }
 };

@@ -2,6 +2,7 @@
 #include "derail/cylinder_contact.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -10,37 +11,35 @@ namespace derail {
 
 namespace {
 
-// The box edge parallel to axis k where the two faces turned towards the
-// cylinder's centre meet: the other axes i, j, the faces' signs along them,
-// and the edge's middle.
-struct FacingEdge {
-  int i, j;
+// A box edge parallel to axis k: the other axes i, j, the signs of its two
+// faces along them, and the edge's middle.
+struct Edge {
+  int k, i, j;
   Eigen::Vector3d side, mid;
 };
 
-FacingEdge facing_edge(int k, const Eigen::Vector3d& box_core, const Eigen::Vector3d& centre) {
-  FacingEdge e{(k + 1) % 3, (k + 2) % 3, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+// The edge parallel to axis k on the faces whose signs `towards` gives.
+Edge edge_along(int k, const Eigen::Vector3d& box_core, const Eigen::Vector3d& towards) {
+  Edge e{k, (k + 1) % 3, (k + 2) % 3, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   for (int a : {e.i, e.j}) {
-    e.side[a] = centre[a] >= 0 ? 1.0 : -1.0;
+    e.side[a] = towards[a] >= 0 ? 1.0 : -1.0;
     e.mid[a] = e.side[a] * box_core[a];
   }
   return e;
 }
 
-// The contact of the cylinder's side on the box's edge `k` (parallel to
-// axis k, where the faces turned towards the cylinder's centre meet), when
-// it certainly is that contact: the common perpendicular of the edge and
+// The contact of the cylinder's side on a box edge, when it certainly is
+// that contact: the common perpendicular of the edge and
 // the cylinder's axis meets the edge within its length, points out of the
 // box between the edge's two faces, and meets the side (not an end disk)
 // of the cylinder, which the edge's rounded point enters no deeper than
 // its distance to the ends. The distance along it is then exact: its plane
 // through the edge supports the box and touches the cylinder's side (apart),
 // and a point of the box lies that deep inside the cylinder (penetrating).
-std::optional<CylinderBoxContact> edge_contact(int k, const Eigen::Vector3d& box_core, double box_margin,
+std::optional<CylinderBoxContact> edge_contact(const Edge& edge, const Eigen::Vector3d& box_core, double box_margin,
                                                const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
                                                double radius, double half_height, double cylinder_margin) {
-  const FacingEdge edge = facing_edge(k, box_core, centre);
-  const int i = edge.i, j = edge.j;
+  const int k = edge.k, i = edge.i, j = edge.j;
   const Eigen::Vector3d& side = edge.side;
   const Eigen::Vector3d& mid = edge.mid;
   // Closest points of the edge's line (mid + t e_k) and the axis (centre + s axis).
@@ -77,50 +76,60 @@ std::optional<CylinderBoxContact> edge_contact(int k, const Eigen::Vector3d& box
   return c;
 }
 
-// The contact of an end disk's rim on the box's edge `k` (as above), when
-// the two cores are apart and it certainly is that contact: the rim's
-// point nearest the edge's line (Newton on the rim angle) and its foot on
+// The contact of the rim of the end disk `end` (+1: the +axis end) on a box
+// edge, when the two cores are apart and it certainly is that contact: the
+// rim's point nearest the edge's line and its foot on
 // the edge, inside the edge's length, are joined by a direction that points
 // out of the box between the edge's two faces and out of the cylinder
 // between its end face and its side at that point. The plane across that
 // direction then supports both cores, so their distance is exact, and the
 // rounded shapes' distance is that less both margins.
-std::optional<CylinderBoxContact> rim_edge_contact(int k, const Eigen::Vector3d& box_core, double box_margin,
-                                                   const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
-                                                   double radius, double half_height, double cylinder_margin) {
-  const FacingEdge edge = facing_edge(k, box_core, centre);
-  const int i = edge.i, j = edge.j;
+std::optional<CylinderBoxContact> rim_edge_contact(const Edge& edge, double end, const Eigen::Vector3d& box_core,
+                                                   double box_margin, const Eigen::Vector3d& centre,
+                                                   const Eigen::Vector3d& axis, double radius, double half_height,
+                                                   double cylinder_margin) {
+  const int k = edge.k, i = edge.i, j = edge.j;
   const Eigen::Vector3d& side = edge.side;
   const Eigen::Vector3d& mid = edge.mid;
-  const double end = (mid - centre).dot(axis) >= 0 ? 1.0 : -1.0;  // the end disk towards the edge
   const Eigen::Vector3d rim_centre = centre + end * half_height * axis;
   // An orthonormal pair across the axis.
   const Eigen::Vector3d u = (std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY())
                                 .cross(axis)
                                 .normalized();
   const Eigen::Vector3d v = axis.cross(u);
-  Eigen::Vector3d e = Eigen::Vector3d::Zero();
-  e[k] = 1;
-  // Start from the rim's point towards the line's nearest point.
-  Eigen::Vector3d to_line = mid + e * (rim_centre - mid)[k] - rim_centre;
-  to_line -= to_line.dot(axis) * axis;
-  if (!(to_line.norm() > 1e-9)) return std::nullopt;
-  double theta = std::atan2(to_line.dot(v), to_line.dot(u));
-  Eigen::Vector3d p, w;
-  double g = 0;
-  for (int iteration = 0; iteration < 8; ++iteration) {
-    const Eigen::Vector3d radial = std::cos(theta) * u + std::sin(theta) * v;
-    const Eigen::Vector3d tangent = -std::sin(theta) * u + std::cos(theta) * v;
-    p = rim_centre + radius * radial;
-    w = p - mid;
-    const Eigen::Vector3d dp = radius * tangent, ddp = -radius * radial;
-    g = w.dot(dp) - w[k] * dp[k];
-    const double dg = dp.dot(dp) + w.dot(ddp) - dp[k] * dp[k] - w[k] * ddp[k];
+  // The squared distance from the rim point at angle (c, s) to the edge's
+  // line, |a0 + c pu + s pv|^2 across the line, is a trigonometric
+  // polynomial of degree 2: at most two minima. Start from the least of 16
+  // angles, then Newton, holding the angle as a unit (c, s) turned by each
+  // step and put back on the circle.
+  auto across_line = [k](Eigen::Vector3d x) {
+    x[k] = 0;
+    return x;
+  };
+  const Eigen::Vector3d a0 = across_line(rim_centre - mid), pu = across_line(radius * u),
+                        pv = across_line(radius * v);
+  auto offset = [&](const Eigen::Vector2d& cs) { return a0 + cs.x() * pu + cs.y() * pv; };
+  static const std::array<Eigen::Vector2d, 16> kStarts = [] {
+    std::array<Eigen::Vector2d, 16> a;
+    for (int n = 0; n < 16; ++n) a[size_t(n)] = {std::cos(M_PI * n / 8), std::sin(M_PI * n / 8)};
+    return a;
+  }();
+  Eigen::Vector2d angle(1, 0);
+  double least = INFINITY;
+  for (const Eigen::Vector2d& cs : kStarts)
+    if (const double f = offset(cs).squaredNorm(); f < least) least = f, angle = cs;
+  for (int iteration = 0; iteration < 12; ++iteration) {
+    const Eigen::Vector3d w = offset(angle);
+    const Eigen::Vector3d dw = -angle.y() * pu + angle.x() * pv;
+    const double g = w.dot(dw);
+    const double dg = dw.dot(dw) - w.dot(angle.x() * pu + angle.y() * pv);
     if (!(dg > 0)) return std::nullopt;  // not at a minimum of the distance
-    theta -= g / dg;
+    const double turn = -g / dg;
+    angle = (angle + turn * Eigen::Vector2d(-angle.y(), angle.x())).normalized();
+    if (std::abs(turn) < 1e-13) break;
   }
-  const Eigen::Vector3d radial = std::cos(theta) * u + std::sin(theta) * v;
-  p = rim_centre + radius * radial;
+  const Eigen::Vector3d radial = angle.x() * u + angle.y() * v;
+  const Eigen::Vector3d p = rim_centre + radius * radial;
   const double t = (p - mid)[k];
   if (!(std::abs(t) <= box_core[k])) return std::nullopt;
   Eigen::Vector3d on_edge = mid;
@@ -129,7 +138,7 @@ std::optional<CylinderBoxContact> rim_edge_contact(int k, const Eigen::Vector3d&
   const double gap = between.norm();
   if (!(gap > 1e-9)) return std::nullopt;
   const Eigen::Vector3d n = between / gap;
-  const Eigen::Vector3d tangent = -std::sin(theta) * u + std::cos(theta) * v;
+  const Eigen::Vector3d tangent = -angle.y() * u + angle.x() * v;
   // Stationary on the rim, out of the box's edge, and -n in the rim point's
   // normal cone (the end face's normal and the side's, both outward).
   if (std::abs(n.dot(tangent)) > 1e-9 || n[i] * side[i] < 0 || n[j] * side[j] < 0) return std::nullopt;
@@ -142,11 +151,307 @@ std::optional<CylinderBoxContact> rim_edge_contact(int k, const Eigen::Vector3d&
   return c;
 }
 
+// The least of n.x over the cylinder's core, and the greatest over the box's.
+double cylinder_lowest(const Eigen::Vector3d& n, const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                       double radius, double half_height) {
+  // The part across the axis as the norm of n's own component, not as
+  // sqrt(1 - along^2), whose round-off near the axis costs ~1e-8 m.
+  const double along = n.dot(axis);
+  return n.dot(centre) - half_height * std::abs(along) - radius * (n - along * axis).norm();
+}
+
+double box_highest(const Eigen::Vector3d& n, const Eigen::Vector3d& box_core) { return n.cwiseAbs().dot(box_core); }
+
+// The cylinder core's point nearest to p (p itself when p is inside): the
+// core is a disk times a segment, so the nearest point clamps each.
+Eigen::Vector3d nearest_on_cylinder(const Eigen::Vector3d& p, const Eigen::Vector3d& centre,
+                                    const Eigen::Vector3d& axis, double radius, double half_height) {
+  const Eigen::Vector3d d = p - centre;
+  const double s = d.dot(axis);
+  const Eigen::Vector3d across = d - s * axis;
+  const double out = across.norm();
+  return centre + std::clamp(s, -half_height, half_height) * axis + (out > radius ? radius / out : 1.0) * across;
+}
+
+// [m] How far a vertex's distance may lie above the cores' and still be
+// taken (the two support planes bound the error).
+constexpr double kCertified = 1e-10;
+
+// A box vertex nearest the cylinder's core, when the cores are apart: the
+// vertex's nearest point on the cylinder is the closest pair if, across the
+// direction that joins them, the box lies wholly behind the plane through
+// the vertex and the cylinder wholly beyond the plane through its point
+// (the planes' distance is a lower bound of the cores' distance, the
+// points' an upper bound).
+std::optional<CylinderBoxContact> vertex_contact(const Eigen::Vector3d& vertex, const Eigen::Vector3d& box_core,
+                                                 double box_margin, const Eigen::Vector3d& centre,
+                                                 const Eigen::Vector3d& axis, double radius, double half_height,
+                                                 double cylinder_margin) {
+  const Eigen::Vector3d between = nearest_on_cylinder(vertex, centre, axis, radius, half_height) - vertex;
+  const double gap = between.norm();
+  if (!(gap > 1e-9)) return std::nullopt;
+  const Eigen::Vector3d n = -between / gap;  // from the cylinder towards the vertex: out of the box is -n
+  const double lower = cylinder_lowest(-n, centre, axis, radius, half_height) - box_highest(-n, box_core);
+  if (!(gap - lower <= kCertified)) return std::nullopt;
+  CylinderBoxContact c;
+  c.feature = CylinderBoxContact::Feature::vertex;
+  c.distance = gap - cylinder_margin - box_margin;
+  c.normal = -n;
+  c.on_box = vertex - box_margin * n;
+  return c;
+}
+
+// The ends of an edge.
+std::array<Eigen::Vector3d, 2> ends_of(const Edge& edge, const Eigen::Vector3d& box_core) {
+  std::array<Eigen::Vector3d, 2> e{edge.mid, edge.mid};
+  e[0][edge.k] = -box_core[edge.k];
+  e[1][edge.k] = box_core[edge.k];
+  return e;
+}
+
+// Whether an edge can come within `reach` of a rim (its centre, the unit
+// axis, its radius): it must come that near the rim's plane, and the
+// edge's point nearest the centre within radius + reach of it.
+bool edge_near_rim(const Edge& edge, const Eigen::Vector3d& box_core, const Eigen::Vector3d& rim_centre,
+                   const Eigen::Vector3d& axis, double radius, double reach) {
+  const auto [from, to] = ends_of(edge, box_core);
+  const double d_from = (from - rim_centre).dot(axis), d_to = (to - rim_centre).dot(axis);
+  if (std::min(d_from, d_to) > reach || std::max(d_from, d_to) < -reach) return false;
+  const Eigen::Vector3d dir = to - from;
+  const double t = std::clamp((rim_centre - from).dot(dir) / dir.squaredNorm(), 0.0, 1.0);
+  return (from + t * dir - rim_centre).norm() <= radius + reach;
+}
+
+// The cores apart (as far as a vertex shows): the box vertex nearest the
+// cylinder, certified as above; a rim on an edge where the faces turned
+// towards the cylinder meet (the end disk towards the edge's middle); the
+// side or a rim on one of the nearest vertex's three edges. The vertex's
+// distance bounds the cores' distance, so a rim that cannot come that near
+// an edge is not tried.
+std::optional<CylinderBoxContact> apart_contact(const Eigen::Vector3d& box_core, double box_margin,
+                                                const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                                                double radius, double half_height, double cylinder_margin) {
+  Eigen::Vector3d vertex = Eigen::Vector3d::Zero();
+  double nearest = INFINITY;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d v((corner & 1) ? box_core.x() : -box_core.x(), (corner & 2) ? box_core.y() : -box_core.y(),
+                            (corner & 4) ? box_core.z() : -box_core.z());
+    const double d = (v - nearest_on_cylinder(v, centre, axis, radius, half_height)).squaredNorm();
+    if (d < nearest) nearest = d, vertex = v;
+  }
+  if (!(nearest > 0)) return std::nullopt;  // a vertex inside: the cores overlap
+  if (auto c = vertex_contact(vertex, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin))
+    return c;
+  const double reach = std::sqrt(nearest);
+  auto rim = [&](const Edge& edge, double end) -> std::optional<CylinderBoxContact> {
+    if (!edge_near_rim(edge, box_core, centre + end * half_height * axis, axis, radius, reach)) return std::nullopt;
+    return rim_edge_contact(edge, end, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin);
+  };
+  for (int k = 0; k < 3; ++k) {
+    const Edge edge = edge_along(k, box_core, centre);
+    if (auto c = rim(edge, (edge.mid - centre).dot(axis) >= 0 ? 1.0 : -1.0)) return c;
+  }
+  for (int k = 0; k < 3; ++k) {
+    const Edge edge = edge_along(k, box_core, vertex);
+    if (auto c = edge_contact(edge, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin))
+      return c;
+    for (double end : {1.0, -1.0})
+      if (auto c = rim(edge, end)) return c;
+  }
+  return std::nullopt;
+}
+
+// --- cores overlapping: the least overlap over every direction where it can be least ---
+
+// How far the cylinder's core must move along u (unit, out of the box) to
+// part it from the box's core; negative: they are that far apart across u.
+double overlap_along(const Eigen::Vector3d& u, const Eigen::Vector3d& box_core, const Eigen::Vector3d& centre,
+                     const Eigen::Vector3d& axis, double radius, double half_height) {
+  return box_highest(u, box_core) - cylinder_lowest(u, centre, axis, radius, half_height);
+}
+
+// The rim points, rim_centre + cos x pu' + sin x pv' (pu', pv' the rim's
+// radius along an orthonormal pair), whose distance to a line is
+// stationary, on the parts of the rim within `reach` of the line: `each`
+// is called with (cos x, sin x) of each. Across the line, the rim point is
+// w = a0 + cos x pu + sin x pv; the stationary points are the roots of
+// g = w . dw/dx = a1 cos x + b1 sin x + a2 cos 2x + b2 sin 2x. The rim is
+// cut into 32 arcs; an arc is skipped where the distance (whose slope is at
+// most |pu| + |pv|) cannot come within reach, and split until g is monotone
+// on it (|g'| exceeds the bound of |g''| times its width), where it has at
+// most one root, found by regula falsi (Illinois) when g changes sign.
+template <class Each>
+void rim_line_stationary(const Eigen::Vector3d& a0, const Eigen::Vector3d& pu, const Eigen::Vector3d& pv,
+                         double reach, Each&& each) {
+  constexpr int kArcs = 32;
+  static const std::array<Eigen::Vector2d, kArcs> kRing = [] {
+    std::array<Eigen::Vector2d, kArcs> a;
+    for (int n = 0; n < kArcs; ++n) a[size_t(n)] = {std::cos(2 * M_PI * n / kArcs), std::sin(2 * M_PI * n / kArcs)};
+    return a;
+  }();
+  const double a1 = a0.dot(pv), b1 = -a0.dot(pu), a2 = pu.dot(pv), b2 = 0.5 * (pv.squaredNorm() - pu.squaredNorm());
+  const double curvature = std::hypot(a1, b1) + 4 * std::hypot(a2, b2);  // bounds |g''|
+  const double slope = pu.norm() + pv.norm();                            // bounds the distance's slope
+  auto g = [&](const Eigen::Vector2d& cs) {
+    return a1 * cs.x() + b1 * cs.y() + a2 * (cs.x() * cs.x() - cs.y() * cs.y()) + 2 * b2 * cs.x() * cs.y();
+  };
+  auto dg = [&](const Eigen::Vector2d& cs) {
+    return -a1 * cs.y() + b1 * cs.x() - 4 * a2 * cs.x() * cs.y() + 2 * b2 * (cs.x() * cs.x() - cs.y() * cs.y());
+  };
+  auto distance = [&](const Eigen::Vector2d& cs) { return (a0 + cs.x() * pu + cs.y() * pv).norm(); };
+  struct Arc {
+    Eigen::Vector2d from, to;
+    double width;  // [rad]
+  };
+  std::array<Arc, 64> stack;
+  for (int n = 0; n < kArcs; ++n) {
+    const Eigen::Vector2d& from = kRing[size_t(n)];
+    const Eigen::Vector2d& to = kRing[size_t((n + 1) % kArcs)];
+    const double width = 2 * M_PI / kArcs;
+    if (0.5 * (distance(from) + distance(to)) - 0.5 * slope * width > reach) continue;
+    int top = 0;
+    stack[size_t(top++)] = {from, to, width};
+    while (top > 0) {
+      const Arc arc = stack[size_t(--top)];
+      double g_from = g(arc.from), g_to = g(arc.to);
+      if (std::abs(dg(arc.from)) > curvature * arc.width) {
+        if (g_from * g_to > 0) continue;
+        // One root: regula falsi on the chord's parameter (the point
+        // normalize((1 - l) from + l to) runs monotonically over the arc).
+        double lo = 0, hi = 1;
+        int kept = 0;
+        Eigen::Vector2d at = arc.from;
+        for (int iteration = 0; iteration < 60 && hi - lo > 1e-10; ++iteration) {
+          const double l = g_from == g_to ? 0.5 * (lo + hi) : (lo * g_to - hi * g_from) / (g_to - g_from);
+          at = ((1 - l) * arc.from + l * arc.to).normalized();
+          const double gl = g(at);
+          if (gl == 0) break;
+          if ((gl < 0) == (g_from < 0)) {
+            lo = l, g_from = gl;
+            if (kept == -1) g_to *= 0.5;
+            kept = -1;
+          } else {
+            hi = l, g_to = gl;
+            if (kept == 1) g_from *= 0.5;
+            kept = 1;
+          }
+        }
+        each(at);
+      } else if (arc.width < 1e-9 || top + 2 > int(stack.size())) {
+        each(arc.from);  // a double root, or as good as one: the arc is a point
+      } else {
+        const Eigen::Vector2d mid = (arc.from + arc.to).normalized();
+        stack[size_t(top++)] = {arc.from, mid, 0.5 * arc.width};
+        stack[size_t(top++)] = {mid, arc.to, 0.5 * arc.width};
+      }
+    }
+  }
+}
+
+// The contact when the cores overlap, by the least overlap over all
+// directions: the overlap along u (box_highest - cylinder_lowest) is smooth
+// on each cell of the sphere where the same two features support the
+// shapes, so its least value lies at a cell that is a point or at a
+// stationary point within a cell: a box face's normal; the cylinder's axis;
+// a box edge across the axis (the side on an edge); a vertex against the
+// side (radially from the axis) or against a rim (in the plane of the axis
+// and the vertex); an edge against a rim (where the rim point's distance to
+// the edge's line is stationary, a quartic). Every candidate's overlap is an
+// upper bound of the depth; their least is the depth. A vertex or an edge
+// can only be the deepest feature within the best depth so far of the
+// cylinder's surface, which spares most of them. Taken only when a point of
+// the cylinder is seen inside the box (the cores do overlap; otherwise the
+// least overlap is the distance only when every candidate is considered).
+std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_core, double box_margin,
+                                                  const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                                                  double radius, double half_height, double cylinder_margin) {
+  double depth = INFINITY;
+  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+  CylinderBoxContact::Feature feature = CylinderBoxContact::Feature::face;
+  auto consider = [&](const Eigen::Vector3d& direction, CylinderBoxContact::Feature f) {
+    const double length = direction.norm();
+    if (!(length > 1e-12)) return;
+    for (double sign : {1.0, -1.0}) {
+      const Eigen::Vector3d u = sign * direction / length;
+      const double d = overlap_along(u, box_core, centre, axis, radius, half_height);
+      if (d < depth) depth = d, best = u, feature = f;
+    }
+  };
+  for (int i = 0; i < 3; ++i) consider(Eigen::Vector3d::Unit(i), CylinderBoxContact::Feature::face);
+  consider(axis, CylinderBoxContact::Feature::end_face);
+  for (int k = 0; k < 3; ++k) consider(Eigen::Vector3d::Unit(k).cross(axis), CylinderBoxContact::Feature::edge);
+  if (!(depth > 0)) return std::nullopt;
+  // Vertices within the depth of the cylinder's surface.
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d v((corner & 1) ? box_core.x() : -box_core.x(), (corner & 2) ? box_core.y() : -box_core.y(),
+                            (corner & 4) ? box_core.z() : -box_core.z());
+    const Eigen::Vector3d w = v - centre;
+    const double along = w.dot(axis);
+    const Eigen::Vector3d across = w - along * axis;
+    const double out = across.norm();
+    const double to_surface = (out <= radius && std::abs(along) <= half_height)
+                                  ? std::min(radius - out, half_height - std::abs(along))
+                                  : (v - nearest_on_cylinder(v, centre, axis, radius, half_height)).norm();
+    if (to_surface > depth) continue;
+    consider(across, CylinderBoxContact::Feature::vertex);
+    if (!(out > 1e-12)) continue;
+    const Eigen::Vector3d radial = across / out;
+    for (double end : {1.0, -1.0}) {
+      const double above = along - end * half_height;  // the vertex over this end's rim plane
+      for (double s : {1.0, -1.0}) consider(above * axis + (out + s * radius) * radial, CylinderBoxContact::Feature::vertex);
+    }
+  }
+  // Edges within the depth of a rim.
+  const Eigen::Vector3d u = (std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY())
+                                .cross(axis)
+                                .normalized();
+  const Eigen::Vector3d v = axis.cross(u);
+  for (int k = 0; k < 3; ++k)
+    for (int signs = 0; signs < 4; ++signs) {
+      Eigen::Vector3d sides = Eigen::Vector3d::Zero();
+      sides[(k + 1) % 3] = (signs & 1) ? 1.0 : -1.0;
+      sides[(k + 2) % 3] = (signs & 2) ? 1.0 : -1.0;
+      const Edge edge = edge_along(k, box_core, sides);
+      for (double end : {1.0, -1.0}) {
+        const Eigen::Vector3d rim_centre = centre + end * half_height * axis;
+        if (!edge_near_rim(edge, box_core, rim_centre, axis, radius, depth)) continue;
+        // The rim point at angle x, rim_centre + r (cos x u + sin x v), to
+        // the edge's line, across it: a0 + cos x pu + sin x pv.
+        auto across_line = [k](Eigen::Vector3d x) {
+          x[k] = 0;
+          return x;
+        };
+        const Eigen::Vector3d a0 = across_line(rim_centre - edge.mid), pu = across_line(radius * u),
+                              pv = across_line(radius * v);
+        rim_line_stationary(a0, pu, pv, depth, [&](const Eigen::Vector2d& cs) {
+          consider(-(a0 + cs.x() * pu + cs.y() * pv), CylinderBoxContact::Feature::rim_on_edge);
+        });
+      }
+    }
+  // The cylinder's deepest point along the best direction (Bullet's support
+  // mapping, as the face's above) must lie inside the box: then the cores
+  // overlap and the least overlap is the depth.
+  const Eigen::Vector3d towards = -best;
+  const double along = towards.dot(axis);
+  const Eigen::Vector3d radial = towards - along * axis;
+  Eigen::Vector3d deepest = centre + (along >= 0 ? half_height : -half_height) * axis;
+  if (radial.norm() > 1e-12) deepest += radius * radial.normalized();
+  if (!((deepest.cwiseAbs() - box_core).maxCoeff() < 0)) return std::nullopt;
+  CylinderBoxContact c;
+  c.feature = feature;
+  c.distance = -depth - cylinder_margin - box_margin;
+  c.normal = best;
+  const Eigen::Vector3d on_core = (deepest + depth * best).cwiseMax(-box_core).cwiseMin(box_core);
+  c.on_box = on_core + box_margin * best;
+  return c;
+}
+
 }  // namespace
 
 std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& box_core, double box_margin,
                                                        const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
                                                        double radius, double half_height, double cylinder_margin) {
+  bool overlapping = false;  // a point of the cylinder's core seen inside the box's
   for (int i = 0; i < 3; ++i) {
     // The face turned towards the cylinder's centre, and the cylinder's
     // point furthest towards it (Bullet's support mapping: an end disk's
@@ -160,6 +465,7 @@ std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& bo
     const double radial_norm = radial.norm();
     Eigen::Vector3d p = centre + (along >= 0 ? half_height : -half_height) * axis + cylinder_margin * towards;
     if (radial_norm > 1e-12) p += radius * radial / radial_norm;
+    overlapping = overlapping || ((p - cylinder_margin * towards).cwiseAbs() - box_core).maxCoeff() < 0;
     // Beyond the box's mid-plane the face is not the way out.
     if (!(side * p[i] > 0)) continue;
     const double face = box_core[i] + box_margin;
@@ -180,12 +486,14 @@ std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& bo
     c.on_box[i] = side * face;
     return c;
   }
+  // The edges where the faces turned towards the cylinder's centre meet.
   for (int k = 0; k < 3; ++k)
-    if (auto c = edge_contact(k, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin)) return c;
-  for (int k = 0; k < 3; ++k)
-    if (auto c = rim_edge_contact(k, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin))
+    if (auto c = edge_contact(edge_along(k, box_core, centre), box_core, box_margin, centre, axis, radius,
+                              half_height, cylinder_margin))
       return c;
-  return std::nullopt;
+  if (!overlapping)
+    if (auto c = apart_contact(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin)) return c;
+  return deepest_overlap(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin);
 }
 
 }  // namespace derail

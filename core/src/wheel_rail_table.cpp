@@ -27,6 +27,7 @@
 // coordinate s: the state is read at the shift that puts the top's point
 // where the yawed wheel's is (first order in 1 - c).
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -94,10 +95,13 @@ struct WheelRailContact::Table {
   static constexpr int kBlock = 8;
   std::unique_ptr<WheelRailContact> maker;
   std::unique_ptr<std::once_flag[]> filled;
+  std::unique_ptr<std::atomic<bool>[]> ready;  // set after a block's call_once: the common path is one load
   int blocks_per_row = 0;
   void ensure(int it, int iy) const {
-    const int b = it * blocks_per_row + iy / kBlock;
-    std::call_once(filled[std::size_t(b)], [&] { maker->fill_table(*this, it, iy / kBlock * kBlock); });
+    const std::size_t b = std::size_t(it * blocks_per_row + iy / kBlock);
+    if (ready[b].load(std::memory_order_acquire)) return;
+    std::call_once(filled[b], [&] { maker->fill_table(*this, it, iy / kBlock * kBlock); });
+    ready[b].store(true, std::memory_order_release);
   }
 
   struct Cell {
@@ -172,6 +176,7 @@ std::shared_ptr<const WheelRailContact::Table> WheelRailContact::build_table() c
   t->levels = std::make_unique_for_overwrite<Table::Level[]>(nodes * kOverlaps);
   t->blocks_per_row = (t->ny + Table::kBlock - 1) / Table::kBlock;
   t->filled = std::make_unique<std::once_flag[]>(std::size_t(t->blocks_per_row * t->nt));
+  t->ready = std::make_unique<std::atomic<bool>[]>(std::size_t(t->blocks_per_row * t->nt));
   t->maker = std::make_unique<WheelRailContact>(*this);
   t->maker->table_.reset();
   return t;

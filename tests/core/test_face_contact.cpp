@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <optional>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -160,68 +162,169 @@ double rim_edge_distance(const Case& c, const derail::CylinderBoxContact& found)
   return distance(0.5 * (lo + hi)) - 2 * kMargin;
 }
 
-// Where the closed form answers: apart, GJK's distance is the same (or
-// longer, where it stops short of converging on the round rim); in
-// contact, moving the cylinder out along the normal by the depth (and 1 µm)
-// parts the shapes, and EPA's depth is the same, or shallower where EPA
-// stops before it has converged on the round rim (its polytope lies inside
-// the shapes' difference, so it can only underestimate). A rim on an edge,
-// where GJK converges slowest, is checked against the rim's distance to
-// the edge found by brute force too.
-TEST(FaceContact, AgreesWithGjkAndEpaWhereItAnswers) {
+// The two cores (the shapes shrunk by their margins) in the box's frame.
+struct Cores {
+  Eigen::Vector3d half, centre, axis;
+  double r, h;
+};
+
+Cores cores_of(const Case& c) {
+  return {c.box_half - Eigen::Vector3d::Constant(kMargin), c.cylinder.origin, c.cylinder.rotation.col(1),
+          c.radius - kMargin, c.half_height - kMargin};
+}
+
+// How far apart the planes across u (unit) hold the cores: the least of u.y
+// over the cylinder less the greatest of u.x over the box (negative: they
+// overlap along u by that much), from the textbook support functions.
+double separation_along(const Cores& k, const Eigen::Vector3d& u) {
+  const double along = u.dot(k.axis);
+  const double cylinder = u.dot(k.centre) - k.h * std::abs(along) - k.r * (u - along * k.axis).norm();
+  return cylinder - u.cwiseAbs().dot(k.half);
+}
+
+// The same with the cylinder's rims sampled at 20 000 angles each (its
+// extreme points lie on them), for the closed form's own lower bounds.
+double sampled_separation(const Cores& k, const Eigen::Vector3d& u) {
+  const Eigen::Vector3d p = k.axis.unitOrthogonal(), q = k.axis.cross(p);
+  double lowest = INFINITY;
+  for (double end : {1.0, -1.0})
+    for (int n = 0; n < 20000; ++n) {
+      const double x = 2 * M_PI * n / 20000;
+      lowest = std::min(lowest, u.dot(k.centre + end * k.h * k.axis + k.r * (std::cos(x) * p + std::sin(x) * q)));
+    }
+  return lowest - u.cwiseAbs().dot(k.half);
+}
+
+// The cores' least overlap over all directions by brute force: 10 000
+// directions spread evenly over the sphere, the best five then refined by a
+// pattern search down to 1e-10 rad. Never below the true depth (each value
+// is an overlap along a direction), and close above it.
+double least_overlap(const Cores& k) {
+  auto overlap = [&](const Eigen::Vector3d& u) { return -separation_along(k, u.normalized()); };
+  std::vector<std::pair<double, Eigen::Vector3d>> samples;
+  const int n = 10000;
+  for (int i = 0; i < n; ++i) {
+    const double z = 1 - (2 * i + 1.0) / n, rho = std::sqrt(1 - z * z), phi = i * M_PI * (3 - std::sqrt(5.0));
+    const Eigen::Vector3d u(rho * std::cos(phi), rho * std::sin(phi), z);
+    samples.push_back({overlap(u), u});
+  }
+  std::partial_sort(samples.begin(), samples.begin() + 5, samples.end(),
+                    [](const auto& a, const auto& b) { return a.first < b.first; });
+  double least = INFINITY;
+  for (int s = 0; s < 5; ++s) {
+    Eigen::Vector3d u = samples[size_t(s)].second;
+    double f = samples[size_t(s)].first;
+    for (double step = 0.01; step > 1e-10;) {
+      const Eigen::Vector3d t1 = u.unitOrthogonal(), t2 = u.cross(t1);
+      bool moved = false;
+      for (const Eigen::Vector3d& d : {t1, Eigen::Vector3d(-t1), t2, Eigen::Vector3d(-t2), Eigen::Vector3d(t1 + t2),
+                                       Eigen::Vector3d(t1 - t2), Eigen::Vector3d(-t1 + t2), Eigen::Vector3d(-t1 - t2)}) {
+        const Eigen::Vector3d trial = (u + step * d).normalized();
+        if (const double ft = overlap(trial); ft < f) f = ft, u = trial, moved = true;
+      }
+      if (!moved) step *= 0.5;
+    }
+    least = std::min(least, f);
+  }
+  return least;
+}
+
+// How far p lies from the box's core and from the cylinder's.
+double from_box_core(const Cores& k, const Eigen::Vector3d& p) {
+  return (p - p.cwiseMax(-k.half).cwiseMin(k.half)).norm();
+}
+
+double from_cylinder_core(const Cores& k, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d d = p - k.centre;
+  const double s = d.dot(k.axis);
+  const Eigen::Vector3d across = d - s * k.axis;
+  const double radial = std::max(0.0, across.norm() - k.r), axial = std::max(0.0, std::abs(s) - k.h);
+  return std::hypot(radial, axial);
+}
+
+// Where the closed form answers, it is the rounded shapes' distance or
+// depth, shown independently of how it was found:
+//  - apart: its two points lie on the two rounded surfaces (so the shapes
+//    are no further apart), and the planes across its normal through the
+//    cores' extreme points (the rims sampled) are as far apart less the
+//    margins (so they are no nearer); GJK, which converges from above on a
+//    round rim, is never nearer;
+//  - in contact: moving the cylinder out along the normal by the depth and
+//    1 um parts the shapes (so it is no shallower), and the cores' least
+//    overlap over all directions by brute force is no less (so it is no
+//    deeper); EPA, whose polytope lies inside the shapes' difference and so
+//    can only underestimate, is never deeper.
+// A rim apart from an edge, where GJK converges slowest, is checked against
+// the rim's distance to the edge by brute force too.
+TEST(FaceContact, IsTheDistanceOrDepthWhereItAnswers) {
   Rng rng{2024};
-  int answered = 0, apart = 0, penetrating = 0, epa_short = 0, rims = 0;
+  int answered = 0, apart = 0, penetrating = 0, epa_short = 0, rims = 0, vertices = 0, deep_rims = 0, brute = 0;
   const int trials = 20000;
-  double worst_apart = 0, worst_angle = 0, worst_epa = 0, worst_rim = 0, worst_rim_gjk = 0;
+  double worst_apart = 0, worst_angle = 0, worst_epa = 0, worst_rim = 0, worst_bound = 0, worst_brute = 0;
   for (int trial = 0; trial < trials; ++trial) {
     const Case c = random_case(rng);
     const std::optional<derail::CylinderBoxContact> mine = closed_form(c);
     if (!mine) continue;
+    const Cores k = cores_of(c);
     double distance = 0;
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
     ASSERT_TRUE(bullet_contact(c, &distance, &normal)) << "trial " << trial;
     ++answered;
-    // GJK converges from above on the round rim: never closer.
-    EXPECT_GT(distance, mine->distance - 1e-9) << "trial " << trial << ": Bullet closer";
-    if (mine->feature == derail::CylinderBoxContact::Feature::rim_on_edge) {
-      ++rims;
-      const double reference = rim_edge_distance(c, *mine);
-      worst_rim = std::max(worst_rim, std::abs(mine->distance - reference));
-      worst_rim_gjk = std::max(worst_rim_gjk, distance - mine->distance);
-      EXPECT_NEAR(mine->distance, reference, 1e-9) << "trial " << trial;
-    } else if (mine->distance >= 0) {
+    EXPECT_GT(distance, mine->distance - 1e-9) << "trial " << trial << ": Bullet nearer or deeper";
+    using Feature = derail::CylinderBoxContact::Feature;
+    if (mine->distance >= 0) {
       ++apart;
-      worst_apart = std::max(worst_apart, std::abs(mine->distance - distance));
-      EXPECT_NEAR(mine->distance, distance, 1e-6) << "trial " << trial;
+      vertices += mine->feature == Feature::vertex;
+      const Eigen::Vector3d on_cylinder = mine->on_box + mine->distance * mine->normal;
+      EXPECT_NEAR(from_box_core(k, mine->on_box), kMargin, 1e-9) << "trial " << trial;
+      EXPECT_NEAR(from_cylinder_core(k, on_cylinder), kMargin, 1e-9) << "trial " << trial;
+      const double bound = sampled_separation(k, mine->normal) - 2 * kMargin;
+      worst_bound = std::max(worst_bound, std::abs(bound - mine->distance));
+      EXPECT_NEAR(bound, mine->distance, 1e-8) << "trial " << trial;
+      worst_apart = std::max(worst_apart, distance - mine->distance);
+      if (mine->feature == Feature::rim_on_edge) {
+        ++rims;
+        const double reference = rim_edge_distance(c, *mine);
+        worst_rim = std::max(worst_rim, std::abs(mine->distance - reference));
+        EXPECT_NEAR(mine->distance, reference, 1e-9) << "trial " << trial;
+      }
     } else {
       ++penetrating;
+      deep_rims += mine->feature == Feature::rim_on_edge;
       if (distance - mine->distance > 1e-6) ++epa_short;
       worst_epa = std::max(worst_epa, distance - mine->distance);
-    }
-    if (mine->distance < 0) {
       Case moved = c;
       moved.cylinder.origin += (-mine->distance + 1e-6) * mine->normal;
       double parted = 0;
       Eigen::Vector3d ignored;
       ASSERT_TRUE(bullet_contact(moved, &parted, &ignored));
       EXPECT_GT(parted, 0.5e-6) << "trial " << trial;
+      if (brute < 500) {
+        ++brute;
+        const double least = least_overlap(k);
+        const double depth = -mine->distance - 2 * kMargin;
+        worst_brute = std::max(worst_brute, depth - least);
+        EXPECT_LT(depth, least + 1e-9) << "trial " << trial << ": deeper than the least overlap by " << depth - least << " m";
+      }
     }
     const double angle = std::acos(std::clamp(mine->normal.dot(normal.normalized()), -1.0, 1.0));
-    if (mine->feature != derail::CylinderBoxContact::Feature::rim_on_edge && std::abs(distance - mine->distance) < 1e-6 &&
+    if ((mine->feature == Feature::face || mine->feature == Feature::edge) && std::abs(distance - mine->distance) < 1e-6 &&
         std::abs(distance) > 1e-5)
       worst_angle = std::max(worst_angle, angle);
   }
-  std::printf("answered %d of %d: %d apart (worst |d - gjk| %.2g m), %d in contact (EPA shallower by > 1 um in %d, "
-              "by %.2g m at most), normal within %.2g rad where they agree; %d rims on edges (within %.2g m of "
-              "brute force, GJK up to %.2g m further)\n",
-              answered, trials, apart, worst_apart, penetrating, epa_short, worst_epa, worst_angle, rims, worst_rim,
-              worst_rim_gjk);
+  std::printf("answered %d of %d: %d apart (%d vertices, %d rims on edges; planes within %.2g m, rims within %.2g m "
+              "of brute force, GJK up to %.2g m further), %d in contact (%d rims in edges; EPA shallower by > 1 um in "
+              "%d, by %.2g m at most; of %d, deeper than the brute-force least overlap by %.2g m at most), normal "
+              "within %.2g rad of GJK's on faces and edges\n",
+              answered, trials, apart, vertices, rims, worst_bound, worst_rim, worst_apart, penetrating, deep_rims,
+              epa_short, worst_epa, brute, worst_brute, worst_angle);
   EXPECT_LT(worst_angle, 1e-4);
-  EXPECT_LT(epa_short, penetrating / 100);
-  // Every kind is exercised, and the closed form answers a good share.
-  EXPECT_GT(apart, 500);
+  // Every kind is exercised, and the closed form answers nearly every case.
+  EXPECT_GT(answered, trials * 9 / 10);
+  EXPECT_GT(vertices, 20);
+  EXPECT_GT(rims, 200);
+  EXPECT_GT(deep_rims, 500);
   EXPECT_GT(penetrating, 5000);
-  EXPECT_GT(rims, 50);
 }
 
 TEST(FaceContact, TreadOnASleeperTopAndOnItsArris) {
@@ -243,10 +346,15 @@ TEST(FaceContact, TreadOnASleeperTopAndOnItsArris) {
   EXPECT_NEAR(arris->distance, -0.004, 1e-12);
   EXPECT_NEAR(arris->normal.x(), std::sqrt(0.5), 1e-12);
   EXPECT_NEAR(arris->normal.z(), std::sqrt(0.5), 1e-12);
-  // A yawed wheel's rim pressed as deep into the arris (the cores overlap)
-  // is not answered: GJK and EPA decide.
+  // A yawed wheel's rim pressed as deep into the arris (the cores overlap):
+  // the least overlap over all directions, a rim in an edge.
   const Eigen::Vector3d yawed = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()) * axis;
-  EXPECT_FALSE(derail::cylinder_box_contact(sleeper, kMargin, centre, yawed, r, h, kMargin));
+  auto rim = derail::cylinder_box_contact(sleeper, kMargin, centre, yawed, r, h, kMargin);
+  ASSERT_TRUE(rim);
+  EXPECT_EQ(rim->feature, derail::CylinderBoxContact::Feature::rim_on_edge);
+  const double least = least_overlap({sleeper, centre, yawed, r, h});
+  EXPECT_NEAR(-rim->distance - 2 * kMargin, least, 1e-9);
+  EXPECT_GT(least, 0.0);
 }
 
 // The derailments onto DCP Type 1 with the closed form (simulation.

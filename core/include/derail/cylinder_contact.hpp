@@ -15,7 +15,7 @@ namespace derail {
 // margins as Bullet's convex shapes are: each is its core (the shape shrunk
 // by its margin) swept by a ball of the margin's radius.
 struct CylinderBoxContact {
-  enum class Feature { face, edge, rim_on_edge };
+  enum class Feature { face, edge, rim_on_edge, vertex, end_face };
   Feature feature = Feature::face;  // the box's face, the cylinder's side on an edge, an end disk's rim on an edge
   double distance = 0;       // [m] signed; < 0: the penetration depth
   Eigen::Vector3d normal;    // out of the box, towards the cylinder
