@@ -76,39 +76,37 @@ std::optional<CylinderBoxContact> edge_contact(const Edge& edge, const Eigen::Ve
   return c;
 }
 
-// The contact of the rim of the end disk `end` (+1: the +axis end) on a box
-// edge, when the two cores are apart and it certainly is that contact: the
-// rim's point nearest the edge's line and its foot on
-// the edge, inside the edge's length, are joined by a direction that points
-// out of the box between the edge's two faces and out of the cylinder
-// between its end face and its side at that point. The plane across that
-// direction then supports both cores, so their distance is exact, and the
-// rounded shapes' distance is that less both margins.
-std::optional<CylinderBoxContact> rim_edge_contact(const Edge& edge, double end, const Eigen::Vector3d& box_core,
-                                                   double box_margin, const Eigen::Vector3d& centre,
-                                                   const Eigen::Vector3d& axis, double radius, double half_height,
-                                                   double cylinder_margin) {
-  const int k = edge.k, i = edge.i, j = edge.j;
-  const Eigen::Vector3d& side = edge.side;
-  const Eigen::Vector3d& mid = edge.mid;
-  const Eigen::Vector3d rim_centre = centre + end * half_height * axis;
-  // An orthonormal pair across the axis.
+// An orthonormal pair across the unit axis.
+std::array<Eigen::Vector3d, 2> across_axis(const Eigen::Vector3d& axis) {
   const Eigen::Vector3d u = (std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY())
                                 .cross(axis)
                                 .normalized();
-  const Eigen::Vector3d v = axis.cross(u);
-  // The squared distance from the rim point at angle (c, s) to the edge's
-  // line, |a0 + c pu + s pv|^2 across the line, is a trigonometric
-  // polynomial of degree 2: at most two minima. Start from the least of 16
-  // angles, then Newton, holding the angle as a unit (c, s) turned by each
-  // step and put back on the circle.
-  auto across_line = [k](Eigen::Vector3d x) {
+  return {u, axis.cross(u)};
+}
+
+// A rim seen across an edge's line: its point at angle x, rim_centre +
+// r (cos x u + sin x v), lies a0 + cos x pu + sin x pv from the line,
+// across it (the components along the edge dropped).
+struct RimAcrossLine {
+  Eigen::Vector3d a0, pu, pv;
+  Eigen::Vector3d offset(const Eigen::Vector2d& cs) const { return a0 + cs.x() * pu + cs.y() * pv; }
+};
+
+RimAcrossLine rim_across_line(const Edge& edge, const Eigen::Vector3d& rim_centre, double radius,
+                              const std::array<Eigen::Vector3d, 2>& uv) {
+  auto across = [k = edge.k](Eigen::Vector3d x) {
     x[k] = 0;
     return x;
   };
-  const Eigen::Vector3d a0 = across_line(rim_centre - mid), pu = across_line(radius * u),
-                        pv = across_line(radius * v);
-  auto offset = [&](const Eigen::Vector2d& cs) { return a0 + cs.x() * pu + cs.y() * pv; };
+  return {across(rim_centre - edge.mid), across(radius * uv[0]), across(radius * uv[1])};
+}
+
+// The rim's point nearest the line, as (cos x, sin x): the squared distance
+// is a trigonometric polynomial of degree 2 (at most two minima); from the
+// least of 16 angles, Newton, the angle held as a unit (c, s) turned by
+// each step and put back on the circle. Nothing where Newton leaves a
+// minimum.
+std::optional<Eigen::Vector2d> rim_nearest_line(const RimAcrossLine& rim) {
   static const std::array<Eigen::Vector2d, 16> kStarts = [] {
     std::array<Eigen::Vector2d, 16> a;
     for (int n = 0; n < 16; ++n) a[size_t(n)] = {std::cos(M_PI * n / 8), std::sin(M_PI * n / 8)};
@@ -117,19 +115,44 @@ std::optional<CylinderBoxContact> rim_edge_contact(const Edge& edge, double end,
   Eigen::Vector2d angle(1, 0);
   double least = INFINITY;
   for (const Eigen::Vector2d& cs : kStarts)
-    if (const double f = offset(cs).squaredNorm(); f < least) least = f, angle = cs;
+    if (const double f = rim.offset(cs).squaredNorm(); f < least) least = f, angle = cs;
   for (int iteration = 0; iteration < 12; ++iteration) {
-    const Eigen::Vector3d w = offset(angle);
-    const Eigen::Vector3d dw = -angle.y() * pu + angle.x() * pv;
+    const Eigen::Vector3d w = rim.offset(angle);
+    const Eigen::Vector3d dw = -angle.y() * rim.pu + angle.x() * rim.pv;
     const double g = w.dot(dw);
-    const double dg = dw.dot(dw) - w.dot(angle.x() * pu + angle.y() * pv);
-    if (!(dg > 0)) return std::nullopt;  // not at a minimum of the distance
+    const double dg = dw.dot(dw) - w.dot(angle.x() * rim.pu + angle.y() * rim.pv);
+    if (!(dg > 0)) return std::nullopt;
     const double turn = -g / dg;
     angle = (angle + turn * Eigen::Vector2d(-angle.y(), angle.x())).normalized();
     if (std::abs(turn) < 1e-13) break;
   }
+  return angle;
+}
+
+// The contact of the rim of the end disk `end` (+1: the +axis end) on a box
+// edge, when the two cores are apart and it certainly is that contact: the
+// rim's point nearest the edge's line and its foot on the edge, inside the
+// edge's length, are joined by a direction that points out of the box
+// between the edge's two faces and out of the cylinder between its end
+// face and its side at that point. The plane across that
+// direction then supports both cores, so their distance is exact, and the
+// rounded shapes' distance is that less both margins.
+std::optional<CylinderBoxContact> rim_edge_contact(const Edge& edge, double end, const Eigen::Vector3d& box_core,
+                                                   double box_margin, const Eigen::Vector3d& centre,
+                                                   const Eigen::Vector3d& axis, double radius, double half_height,
+                                                   double cylinder_margin, bool* core_inside = nullptr) {
+  const int k = edge.k, i = edge.i, j = edge.j;
+  const Eigen::Vector3d& side = edge.side;
+  const Eigen::Vector3d& mid = edge.mid;
+  const Eigen::Vector3d rim_centre = centre + end * half_height * axis;
+  const auto uv = across_axis(axis);
+  const Eigen::Vector3d &u = uv[0], &v = uv[1];
+  const std::optional<Eigen::Vector2d> nearest = rim_nearest_line(rim_across_line(edge, rim_centre, radius, uv));
+  if (!nearest) return std::nullopt;
+  const Eigen::Vector2d& angle = *nearest;
   const Eigen::Vector3d radial = angle.x() * u + angle.y() * v;
   const Eigen::Vector3d p = rim_centre + radius * radial;
+  if (core_inside && (p.cwiseAbs() - box_core).maxCoeff() < 0) *core_inside = true;
   const double t = (p - mid)[k];
   if (!(std::abs(t) <= box_core[k])) return std::nullopt;
   Eigen::Vector3d on_edge = mid;
@@ -223,11 +246,9 @@ bool edge_near_rim(const Edge& edge, const Eigen::Vector3d& box_core, const Eige
 }
 
 // The cores apart (as far as a vertex shows): the box vertex nearest the
-// cylinder, certified as above; a rim on an edge where the faces turned
-// towards the cylinder meet (the end disk towards the edge's middle); the
-// side or a rim on one of the nearest vertex's three edges. The vertex's
-// distance bounds the cores' distance, so a rim that cannot come that near
-// an edge is not tried.
+// cylinder, certified as above; the side or a rim on one of its three
+// edges. The vertex's distance bounds the cores' distance, so a rim that
+// cannot come that near an edge is not tried.
 std::optional<CylinderBoxContact> apart_contact(const Eigen::Vector3d& box_core, double box_margin,
                                                 const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
                                                 double radius, double half_height, double cylinder_margin) {
@@ -248,10 +269,6 @@ std::optional<CylinderBoxContact> apart_contact(const Eigen::Vector3d& box_core,
     return rim_edge_contact(edge, end, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin);
   };
   for (int k = 0; k < 3; ++k) {
-    const Edge edge = edge_along(k, box_core, centre);
-    if (auto c = rim(edge, (edge.mid - centre).dot(axis) >= 0 ? 1.0 : -1.0)) return c;
-  }
-  for (int k = 0; k < 3; ++k) {
     const Edge edge = edge_along(k, box_core, vertex);
     if (auto c = edge_contact(edge, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin))
       return c;
@@ -270,19 +287,18 @@ double overlap_along(const Eigen::Vector3d& u, const Eigen::Vector3d& box_core, 
   return box_highest(u, box_core) - cylinder_lowest(u, centre, axis, radius, half_height);
 }
 
-// The rim points, rim_centre + cos x pu' + sin x pv' (pu', pv' the rim's
-// radius along an orthonormal pair), whose distance to a line is
-// stationary, on the parts of the rim within `reach` of the line: `each`
-// is called with (cos x, sin x) of each. Across the line, the rim point is
-// w = a0 + cos x pu + sin x pv; the stationary points are the roots of
+// The rim points whose distance to the line is stationary, on the parts of
+// the rim within `reach` of the line: `each` is called with (cos x, sin x)
+// of each. Across the line the rim point is w = rim.offset(x); the
+// stationary points are the roots of
 // g = w . dw/dx = a1 cos x + b1 sin x + a2 cos 2x + b2 sin 2x. The rim is
 // cut into 32 arcs; an arc is skipped where the distance (whose slope is at
 // most |pu| + |pv|) cannot come within reach, and split until g is monotone
 // on it (|g'| exceeds the bound of |g''| times its width), where it has at
 // most one root, found by regula falsi (Illinois) when g changes sign.
 template <class Each>
-void rim_line_stationary(const Eigen::Vector3d& a0, const Eigen::Vector3d& pu, const Eigen::Vector3d& pv,
-                         double reach, Each&& each) {
+void rim_line_stationary(const RimAcrossLine& rim, double reach, Each&& each) {
+  const Eigen::Vector3d &a0 = rim.a0, &pu = rim.pu, &pv = rim.pv;
   constexpr int kArcs = 32;
   static const std::array<Eigen::Vector2d, kArcs> kRing = [] {
     std::array<Eigen::Vector2d, kArcs> a;
@@ -298,7 +314,7 @@ void rim_line_stationary(const Eigen::Vector3d& a0, const Eigen::Vector3d& pu, c
   auto dg = [&](const Eigen::Vector2d& cs) {
     return -a1 * cs.y() + b1 * cs.x() - 4 * a2 * cs.x() * cs.y() + 2 * b2 * (cs.x() * cs.x() - cs.y() * cs.y());
   };
-  auto distance = [&](const Eigen::Vector2d& cs) { return (a0 + cs.x() * pu + cs.y() * pv).norm(); };
+  auto distance = [&](const Eigen::Vector2d& cs) { return rim.offset(cs).norm(); };
   struct Arc {
     Eigen::Vector2d from, to;
     double width;  // [rad]
@@ -401,11 +417,18 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
       for (double s : {1.0, -1.0}) consider(above * axis + (out + s * radius) * radial, CylinderBoxContact::Feature::vertex);
     }
   }
-  // Edges within the depth of a rim.
-  const Eigen::Vector3d u = (std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY())
-                                .cross(axis)
-                                .normalized();
-  const Eigen::Vector3d v = axis.cross(u);
+  // Edges within the depth of a rim; first the rims nearest the edges
+  // where the faces turned towards the cylinder meet (the end towards the
+  // edge's middle), which mostly give the depth at once and so spare the
+  // rest.
+  const auto uv = across_axis(axis);
+  for (int k = 0; k < 3; ++k) {
+    const Edge edge = edge_along(k, box_core, centre);
+    const double end = (edge.mid - centre).dot(axis) >= 0 ? 1.0 : -1.0;
+    const RimAcrossLine rim = rim_across_line(edge, centre + end * half_height * axis, radius, uv);
+    if (const std::optional<Eigen::Vector2d> cs = rim_nearest_line(rim))
+      consider(-rim.offset(*cs), CylinderBoxContact::Feature::rim_on_edge);
+  }
   for (int k = 0; k < 3; ++k)
     for (int signs = 0; signs < 4; ++signs) {
       Eigen::Vector3d sides = Eigen::Vector3d::Zero();
@@ -415,16 +438,9 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
       for (double end : {1.0, -1.0}) {
         const Eigen::Vector3d rim_centre = centre + end * half_height * axis;
         if (!edge_near_rim(edge, box_core, rim_centre, axis, radius, depth)) continue;
-        // The rim point at angle x, rim_centre + r (cos x u + sin x v), to
-        // the edge's line, across it: a0 + cos x pu + sin x pv.
-        auto across_line = [k](Eigen::Vector3d x) {
-          x[k] = 0;
-          return x;
-        };
-        const Eigen::Vector3d a0 = across_line(rim_centre - edge.mid), pu = across_line(radius * u),
-                              pv = across_line(radius * v);
-        rim_line_stationary(a0, pu, pv, depth, [&](const Eigen::Vector2d& cs) {
-          consider(-(a0 + cs.x() * pu + cs.y() * pv), CylinderBoxContact::Feature::rim_on_edge);
+        const RimAcrossLine rim = rim_across_line(edge, rim_centre, radius, uv);
+        rim_line_stationary(rim, depth, [&](const Eigen::Vector2d& cs) {
+          consider(-rim.offset(cs), CylinderBoxContact::Feature::rim_on_edge);
         });
       }
     }
@@ -491,6 +507,16 @@ std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& bo
     if (auto c = edge_contact(edge_along(k, box_core, centre), box_core, box_margin, centre, axis, radius,
                               half_height, cylinder_margin))
       return c;
+  // Apart: a rim on those edges (the end disk towards the edge's middle;
+  // its point nearest the edge inside the box shows the cores overlap),
+  // then the features about the nearest vertex.
+  for (int k = 0; k < 3 && !overlapping; ++k) {
+    const Edge edge = edge_along(k, box_core, centre);
+    const double end = (edge.mid - centre).dot(axis) >= 0 ? 1.0 : -1.0;
+    if (auto c = rim_edge_contact(edge, end, box_core, box_margin, centre, axis, radius, half_height,
+                                  cylinder_margin, &overlapping))
+      return c;
+  }
   if (!overlapping)
     if (auto c = apart_contact(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin)) return c;
   return deepest_overlap(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin);

@@ -63,7 +63,10 @@ bool skip_idle_pair(const btBroadphasePair& pair, const SeamlessDispatcher& d) {
   if (!apart && !(d.cannot_touch && d.cannot_touch(oa, ob))) return false;
   btManifoldArray manifolds;
   pair.m_algorithm->getAllContactManifolds(manifolds);
-  return manifolds.size() == 0;
+  if (!d.idle_when_empty) return manifolds.size() == 0;
+  for (int i = 0; i < manifolds.size(); ++i)
+    if (manifolds[i]->getNumContacts() > 0) return false;
+  return true;
 }
 
 void near_callback(btBroadphasePair& pair, btCollisionDispatcher& dispatcher, const btDispatcherInfo& info) {

@@ -43,6 +43,10 @@ class SeamlessDispatcher : public btCollisionDispatcher {
   // its rails and the track under the rail heads): skipped while they hold
   // no manifold (skip_idle_pair in seam_filter.cpp).
   std::function<bool(const btCollisionObject*, const btCollisionObject*)> cannot_touch;
+  // A pair idles while its manifolds hold no points, not only while it has
+  // none (narrow_phase: closed_form, whose pairs hold a manifold from the
+  // start; skipping an empty one changes no contact).
+  bool idle_when_empty = false;
 };
 
 }  // namespace derail
