@@ -11,8 +11,8 @@
 // the cylinder's slab along its axis, and its outline projected onto the
 // plane across the axis must come within the radius of the axis. A pair it
 // cannot prove apart goes to Bullet's own convex-convex algorithm, unchanged,
-// unless (simulation.narrow_phase: closed_form) it is a contact on a box's
-// face or edge that the closed form of derail/cylinder_contact.hpp proves
+// unless (simulation.narrow_phase: closed_form) it is a cylinder on a box
+// whose contact the closed form of derail/cylinder_contact.hpp proves
 // exact (docs/model.md "The narrow phase").
 #pragma once
 
@@ -35,9 +35,9 @@ class CollisionCull {
 
   // Routes cylinder-box and cylinder-convex-hull pairs (both orders) of the
   // dispatcher through the test; with `closed_form`, a cylinder's contact
-  // on a box's face or edge is then found in closed form where that is
-  // exact (cylinder_box_contact), GJK finding the rest. Call before any
-  // collision object exists.
+  // on a box is then found in closed form where that is exact
+  // (cylinder_box_contact), GJK finding the rest, and each pair's manifold
+  // is made with its algorithm. Call before any collision object exists.
   void install(btCollisionDispatcher& dispatcher, bool closed_form);
 
  private:

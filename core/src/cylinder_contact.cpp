@@ -368,16 +368,17 @@ void rim_line_stationary(const RimAcrossLine& rim, double reach, Each&& each) {
 // directions: the overlap along u (box_highest - cylinder_lowest) is smooth
 // on each cell of the sphere where the same two features support the
 // shapes, so its least value lies at a cell that is a point or at a
-// stationary point within a cell: a box face's normal; the cylinder's axis;
-// a box edge across the axis (the side on an edge); a vertex against the
-// side (radially from the axis) or against a rim (in the plane of the axis
-// and the vertex); an edge against a rim (where the rim point's distance to
-// the edge's line is stationary, a quartic). Every candidate's overlap is an
-// upper bound of the depth; their least is the depth. A vertex or an edge
-// can only be the deepest feature within the best depth so far of the
-// cylinder's surface, which spares most of them. Taken only when a point of
-// the cylinder is seen inside the box (the cores do overlap; otherwise the
-// least overlap is the distance only when every candidate is considered).
+// stationary point within a cell: a box face's normal; the cylinder's
+// axis; a box edge across the axis (the side on an edge); a vertex against
+// the side (radially from the axis) or against a rim (in the plane of the
+// axis and the vertex); an edge against a rim (where the rim point's
+// distance to the edge's line is stationary: rim_line_stationary). Every
+// candidate's overlap is an upper bound of the depth; their least is the
+// depth. A vertex or an edge can only be the deepest feature within the
+// best depth so far of the cylinder's surface, which spares most of them.
+// Taken only when a point of the cylinder is seen inside the box (the
+// cores do overlap, so the depth bounds how far the deepest features lie
+// apart and the sparing is sound).
 std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_core, double box_margin,
                                                   const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
                                                   double radius, double half_height, double cylinder_margin) {
