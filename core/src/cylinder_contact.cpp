@@ -365,20 +365,21 @@ void rim_line_stationary(const RimAcrossLine& rim, double reach, Each&& each) {
 }
 
 // The contact when the cores overlap, by the least overlap over all
-// directions: the overlap along u (box_highest - cylinder_lowest) is smooth
-// on each cell of the sphere where the same two features support the
-// shapes, so its least value lies at a cell that is a point or at a
-// stationary point within a cell: a box face's normal; the cylinder's
-// axis; a box edge across the axis (the side on an edge); a vertex against
-// the side (radially from the axis) or against a rim (in the plane of the
-// axis and the vertex); an edge against a rim (where the rim point's
-// distance to the edge's line is stationary: rim_line_stationary). Every
-// candidate's overlap is an upper bound of the depth; their least is the
-// depth. A vertex or an edge can only be the deepest feature within the
-// best depth so far of the cylinder's surface, which spares most of them.
-// Taken only when a point of the cylinder is seen inside the box (the
-// cores do overlap, so the depth bounds how far the deepest features lie
-// apart and the sparing is sound).
+// directions. The depth is the distance from the origin to the boundary of
+// the shapes' difference (box minus cylinder), reached where that boundary
+// is smooth: a ball inside a convex body cannot touch it at a crease. The
+// smooth parts are a box face against any point of the cylinder (the
+// face's normal), an edge against a line of the side (the edge's direction
+// crossed with the axis), a vertex against the end face (the axis) or the
+// side (radially from the axis), and an edge against a rim (where the rim
+// point's distance to the edge's line is stationary: rim_line_stationary);
+// a vertex against a rim is a crease. Every candidate's overlap is an upper
+// bound of the depth; their least is the depth. A vertex or an edge can
+// only be the deepest feature within the best depth so far of the
+// cylinder's surface, which spares most of them. Taken only when a point
+// of the cylinder is seen inside the box (the cores do overlap, so the
+// depth bounds how far the deepest features lie apart and the sparing is
+// sound).
 std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_core, double box_margin,
                                                   const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
                                                   double radius, double half_height, double cylinder_margin) {
@@ -411,12 +412,6 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
                                   : (v - nearest_on_cylinder(v, centre, axis, radius, half_height)).norm();
     if (to_surface > depth) continue;
     consider(across, CylinderBoxContact::Feature::vertex);
-    if (!(out > 1e-12)) continue;
-    const Eigen::Vector3d radial = across / out;
-    for (double end : {1.0, -1.0}) {
-      const double above = along - end * half_height;  // the vertex over this end's rim plane
-      for (double s : {1.0, -1.0}) consider(above * axis + (out + s * radius) * radial, CylinderBoxContact::Feature::vertex);
-    }
   }
   // Edges within the depth of a rim; first the rims nearest the edges
   // where the faces turned towards the cylinder meet (the end towards the
@@ -446,20 +441,30 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
       }
     }
   // The cylinder's deepest point along the best direction (Bullet's support
-  // mapping, as the face's above) must lie inside the box: then the cores
-  // overlap and the least overlap is the depth.
+  // mapping, as the face's above), and the box's furthest point (on the
+  // faces the direction leans on; across a face or an edge, the one nearest
+  // the cylinder's point moved out by the depth). One of them must lie
+  // inside the other shape: then the cores overlap and the least overlap
+  // is the depth.
   const Eigen::Vector3d towards = -best;
   const double along = towards.dot(axis);
   const Eigen::Vector3d radial = towards - along * axis;
   Eigen::Vector3d deepest = centre + (along >= 0 ? half_height : -half_height) * axis;
   if (radial.norm() > 1e-12) deepest += radius * radial.normalized();
-  if (!((deepest.cwiseAbs() - box_core).maxCoeff() < 0)) return std::nullopt;
+  const Eigen::Vector3d moved_out = deepest + depth * best;
+  Eigen::Vector3d furthest;
+  for (int i = 0; i < 3; ++i)
+    furthest[i] = std::abs(best[i]) > 1e-12 ? (best[i] > 0 ? box_core[i] : -box_core[i])
+                                           : std::clamp(moved_out[i], -box_core[i], box_core[i]);
+  const bool cylinder_point_in_box = (deepest.cwiseAbs() - box_core).maxCoeff() < 0;
+  const bool box_point_in_cylinder =
+      (furthest - nearest_on_cylinder(furthest, centre, axis, radius, half_height)).squaredNorm() == 0;
+  if (!cylinder_point_in_box && !box_point_in_cylinder) return std::nullopt;
   CylinderBoxContact c;
   c.feature = feature;
   c.distance = -depth - cylinder_margin - box_margin;
   c.normal = best;
-  const Eigen::Vector3d on_core = (deepest + depth * best).cwiseMax(-box_core).cwiseMin(box_core);
-  c.on_box = on_core + box_margin * best;
+  c.on_box = furthest + box_margin * best;
   return c;
 }
 

@@ -327,6 +327,41 @@ TEST(FaceContact, IsTheDistanceOrDepthWhereItAnswers) {
   EXPECT_GT(penetrating, 5000);
 }
 
+// A sleeper's corner in a flange's rim, the cores overlapping 3 mm along
+// the corner's diagonal, the rim's normal there halfway between its end
+// face's and its side's: the vertex against the rim is a crease of the
+// shapes' difference, never the way out; the rim comes out over an edge,
+// less deep, by the brute-force least overlap.
+TEST(FaceContact, ASleepersCornerInAFlangesRimComesOutOverAnEdge) {
+  const Eigen::Vector3d sleeper(0.14 - kMargin, 1.3 - kMargin, 0.11 - kMargin);
+  const double r = 0.458 - kMargin, h = 0.0125 - kMargin, diagonal = 0.003;
+  const Eigen::Vector3d s = -Eigen::Vector3d::Ones().normalized(), w = Eigen::Vector3d(1, -1, 0).normalized();
+  const Eigen::Vector3d axis = (s + w).normalized(), radial = (s - w).normalized();
+  const Eigen::Vector3d rim_point = sleeper + diagonal * s;
+  const Eigen::Vector3d centre = rim_point - r * radial - h * axis;
+  auto c = derail::cylinder_box_contact(sleeper, kMargin, centre, axis, r, h, kMargin);
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->feature, derail::CylinderBoxContact::Feature::rim_on_edge);
+  const double least = least_overlap({sleeper, centre, axis, r, h});
+  EXPECT_NEAR(-c->distance - 2 * kMargin, least, 1e-9);
+  EXPECT_LT(least, diagonal - 1e-4);
+}
+
+// A sleeper's corner pressed 2 mm into a wheel's side face, square to it
+// and away from its rim: the way out is along the axis, by 2 mm.
+TEST(FaceContact, ASleepersCornerInAWheelsSideFace) {
+  const Eigen::Vector3d sleeper(0.14 - kMargin, 1.3 - kMargin, 0.11 - kMargin);
+  const double r = 0.43 - kMargin, h = 0.055 - kMargin, depth = 0.002;
+  const Eigen::Vector3d axis = Eigen::Vector3d::Ones().normalized();  // away from the box, out of its corner
+  const Eigen::Vector3d centre = sleeper + (h - depth) * axis + 0.1 * Eigen::Vector3d(1, -1, 0).normalized();
+  auto c = derail::cylinder_box_contact(sleeper, kMargin, centre, axis, r, h, kMargin);
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->feature, derail::CylinderBoxContact::Feature::end_face);
+  EXPECT_NEAR(-c->distance - 2 * kMargin, depth, 1e-12);
+  EXPECT_NEAR(c->normal.dot(axis), 1.0, 1e-12);
+  EXPECT_NEAR(least_overlap({sleeper, centre, axis, r, h}), depth, 1e-9);
+}
+
 TEST(FaceContact, TreadOnASleeperTopAndOnItsArris) {
   const Eigen::Vector3d sleeper(0.14 - kMargin, 1.3 - kMargin, 0.11 - kMargin);
   const Eigen::Vector3d axis = Eigen::Vector3d::UnitY();
