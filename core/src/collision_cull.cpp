@@ -193,7 +193,6 @@ bool add_closed_form_contact(const btCollisionObjectWrapper* a, const btCollisio
 class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
  public:
   using btConvexConvexAlgorithm::btConvexConvexAlgorithm;
-  bool closed_form_ = false;  // simulation.narrow_phase: closed_form
   // The pair's manifold when this algorithm made it (closed_form: at once,
   // so that the first contact too is found in closed form; Bullet's own
   // algorithm makes its manifold at its first GJK and owns it).
@@ -229,12 +228,9 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
       }
       return;
     }
-    // A cylinder's contact on a box in closed form.
-    if (closed_form_) {
-      btManifoldArray manifolds;
-      getAllContactManifolds(manifolds);
-      if (manifolds.size() == 1 && add_closed_form_contact(a, b, a_is_cylinder, manifolds[0], result)) return;
-    }
+    // A cylinder's contact on a box in closed form (narrow_phase:
+    // closed_form, whose algorithms make their manifold).
+    if (own_manifold_ && add_closed_form_contact(a, b, a_is_cylinder, own_manifold_, result)) return;
     btConvexConvexAlgorithm::processCollision(a, b, info, result);
   }
 
@@ -255,7 +251,6 @@ struct CulledCreateFunc : public btCollisionAlgorithmCreateFunc {
     if (closed_form && !ci.m_manifold)
       own = ci.m_dispatcher1->getNewManifold(a->getCollisionObject(), b->getCollisionObject());
     auto* algorithm = new (mem) CulledConvexAlgorithm(own ? own : ci.m_manifold, ci, a, b, solver, 0, 3);
-    algorithm->closed_form_ = closed_form;
     algorithm->own_manifold_ = own;
     return algorithm;
   }

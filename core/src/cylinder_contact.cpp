@@ -196,6 +196,12 @@ Eigen::Vector3d nearest_on_cylinder(const Eigen::Vector3d& p, const Eigen::Vecto
   return centre + std::clamp(s, -half_height, half_height) * axis + (out > radius ? radius / out : 1.0) * across;
 }
 
+// The box vertex `corner` (0-7: the bits pick +x, +y, +z).
+Eigen::Vector3d vertex_of(int corner, const Eigen::Vector3d& box_core) {
+  return {(corner & 1) ? box_core.x() : -box_core.x(), (corner & 2) ? box_core.y() : -box_core.y(),
+          (corner & 4) ? box_core.z() : -box_core.z()};
+}
+
 // [m] How far a vertex's distance may lie above the cores' and still be
 // taken (the two support planes bound the error).
 constexpr double kCertified = 1e-10;
@@ -255,8 +261,7 @@ std::optional<CylinderBoxContact> apart_contact(const Eigen::Vector3d& box_core,
   Eigen::Vector3d vertex = Eigen::Vector3d::Zero();
   double nearest = INFINITY;
   for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d v((corner & 1) ? box_core.x() : -box_core.x(), (corner & 2) ? box_core.y() : -box_core.y(),
-                            (corner & 4) ? box_core.z() : -box_core.z());
+    const Eigen::Vector3d v = vertex_of(corner, box_core);
     const double d = (v - nearest_on_cylinder(v, centre, axis, radius, half_height)).squaredNorm();
     if (d < nearest) nearest = d, vertex = v;
   }
@@ -401,8 +406,7 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
   if (!(depth > 0)) return std::nullopt;
   // Vertices within the depth of the cylinder's surface.
   for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d v((corner & 1) ? box_core.x() : -box_core.x(), (corner & 2) ? box_core.y() : -box_core.y(),
-                            (corner & 4) ? box_core.z() : -box_core.z());
+    const Eigen::Vector3d v = vertex_of(corner, box_core);
     const Eigen::Vector3d w = v - centre;
     const double along = w.dot(axis);
     const Eigen::Vector3d across = w - along * axis;
