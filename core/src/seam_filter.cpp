@@ -61,7 +61,8 @@ bool skip_idle_pair(const btBroadphasePair& pair, const SeamlessDispatcher& d) {
   const auto* ob = static_cast<const btCollisionObject*>(b->m_clientObject);
   const bool apart = !TestAabbAgainstAabb2(a->m_aabbMin, a->m_aabbMax, b->m_aabbMin, b->m_aabbMax);
   if (!apart && !(d.cannot_touch && d.cannot_touch(oa, ob))) return false;
-  btManifoldArray manifolds;
+  btManifoldArray& manifolds = d.idle_manifolds;
+  manifolds.resize(0);
   pair.m_algorithm->getAllContactManifolds(manifolds);
   if (!d.idle_when_empty) return manifolds.size() == 0;
   for (int i = 0; i < manifolds.size(); ++i)

@@ -15,6 +15,7 @@
 
 #include <functional>
 
+#include <BulletCollision/BroadphaseCollision/btCollisionAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
 
 class btCollisionObject;
@@ -47,6 +48,9 @@ class SeamlessDispatcher : public btCollisionDispatcher {
   // none (narrow_phase: closed_form, whose pairs hold a manifold from the
   // start; skipping an empty one changes no contact).
   bool idle_when_empty = false;
+  // The idle test's list of a pair's manifolds, kept to spare an
+  // allocation per pair and step.
+  mutable btManifoldArray idle_manifolds;
 };
 
 }  // namespace derail

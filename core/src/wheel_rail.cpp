@@ -29,6 +29,7 @@
 #include <Eigen/LU>
 
 #include "derail/wheel_rail.hpp"
+#include "small_lu.hpp"
 
 namespace derail {
 
@@ -673,8 +674,6 @@ void WheelRailContact::implicit_creep(const WheelsetState& st, double speed, dou
   // The spin term is kept in F_lin (scaled by the same system). dt -> 0
   // gives Kalker's forces exactly.
   constexpr int kMax = 2 * 2 * WheelContact::kMaxPatches;
-  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMax, kMax>;
-  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMax, 1>;
   Vec3 dirs[kMax];
   Vec3 arms[kMax];  // r x t
   double damp[kMax];
@@ -696,18 +695,25 @@ void WheelRailContact::implicit_creep(const WheelsetState& st, double speed, dou
     }
   if (m == 0) return;
   const double inv_mass = 1.0 / st.mass;
-  Mat sys(m, m);
-  Vec rhs(m);
+  double sys[kMax * kMax];  // column-major, leading dimension m
+  double f[kMax];
   for (int a = 0; a < m; ++a) {
     const Vec3 ia = st.inv_inertia * arms[a];
     for (int b = 0; b < m; ++b) {
       const double mobility = inv_mass * dirs[a].dot(dirs[b]) + ia.dot(arms[b]);
-      sys(a, b) = (a == b ? 1.0 : 0.0) + dt * damp[a] * mobility;
+      sys[a + b * m] = (a == b ? 1.0 : 0.0) + dt * damp[a] * mobility;
     }
-    rhs(a) = *target[a];
+    f[a] = *target[a];
   }
-  const Vec f = Eigen::PartialPivLU<Mat>(sys).solve(rhs);
-  for (int a = 0; a < m; ++a) *target[a] = f(a);
+  if (m <= kSmallLuMax) {
+    small_lu_solve(sys, m, m, f);  // Eigen's PartialPivLU, bit for bit (small_lu.hpp)
+  } else {
+    using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMax, kMax>;
+    using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMax, 1>;
+    const Vec x = Eigen::PartialPivLU<Mat>(Eigen::Map<const Mat>(sys, m, m)).solve(Eigen::Map<const Vec>(f, m));
+    for (int a = 0; a < m; ++a) f[a] = x(a);
+  }
+  for (int a = 0; a < m; ++a) *target[a] = f[a];
 }
 
 double WheelRailContact::level_vertical_force(double z) const {

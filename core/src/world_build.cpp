@@ -678,7 +678,7 @@ void World::Impl::build_vehicle() {
         if (bi == car.front_bogie && car.articulated) {
           const CarLayout& prev = layout.cars[ci - 1];
           const Vec3 joint_at(bl.x, 0, b.secondary->air_springs.height);
-          auto joint = std::make_unique<btPoint2PointConstraint>(
+          auto joint = std::make_unique<PivotJoint>(
               *rigid[size_t(previous_body)], *rigid[size_t(body)],
               to_bt(joint_at - Vec3(prev.x, 0, prev.body->cg_height)), to_bt(joint_at - cg));
           dynamics->addConstraint(joint.get(), true);
@@ -689,7 +689,7 @@ void World::Impl::build_vehicle() {
       }
       const Vec3 frame_cg(bl.x, 0, bl.spec->frame.cg_height);
       const Vec3 pivot(bl.x, 0, b.link.pivot_height);
-      auto joint = std::make_unique<btPoint2PointConstraint>(*rigid[size_t(body)], *rigid[size_t(frame)],
+      auto joint = std::make_unique<PivotJoint>(*rigid[size_t(body)], *rigid[size_t(frame)],
                                                              to_bt(pivot - cg), to_bt(pivot - frame_cg));
       dynamics->addConstraint(joint.get(), true);
       joints.push_back(std::move(joint));

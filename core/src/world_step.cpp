@@ -466,18 +466,18 @@ void World::Impl::update_hand_over() {
   const double t = double(steps) * dt;
   for (size_t k = 0; k < wheelsets.size(); ++k) {
     bool changed = false;
+    const BodyState s = wheelset_in_track(k);
+    const Vec3 axle = rotation_of(s).col(1);
+    auto wheel = [&](int side) { return infos[size_t(wheelsets[k].index)].name + (side == 0 ? ".left" : ".right"); };
     for (int side = 0; side < 2; ++side) {
       const WheelContact& w = contacts[k].wheel[size_t(side)];
       bool& on = on_rail[k][size_t(side)];
-      const std::string wheel = infos[size_t(wheelsets[k].index)].name + (side == 0 ? ".left" : ".right");
       // Off: the wheel's profile no longer lies over its rail head, and
       // its collision shape (flange back to outer face) is clear of the
       // head too, so that Bullet does not start inside the rail. Back on:
       // its tape circle is over the head again and it came down on it from
       // above. The gap between the two rules keeps a wheel at the edge from
       // flickering between them.
-      const BodyState s = wheelset_in_track(k);
-      const Vec3 axle = rotation_of(s).col(1);
       const double sigma = side == 0 ? 1.0 : -1.0;
       const double b2b = scenario.vehicle.wheelset.back_to_back;
       const double y_back = s.position.y() + axle.y() * sigma * b2b / 2;
@@ -515,12 +515,12 @@ void World::Impl::update_hand_over() {
         handover_overlap[k][size_t(side)] = beside ? overlap : rail_overlap(int(k), side);
         const bool first = std::none_of(events.begin(), events.end(),
                                         [](const Event& e) { return e.type == "derailment"; });
-        if (first) events.push_back({t, "derailment", wheel, "first wheel off its rail", 0});
-        events.push_back({t, "wheel_off_rail", wheel, "handed over to Bullet collision", 0});
+        if (first) events.push_back({t, "derailment", wheel(side), "first wheel off its rail", 0});
+        events.push_back({t, "wheel_off_rail", wheel(side), "handed over to Bullet collision", 0});
       } else if (!on && upright && over && y_tape > head_lo && y_tape < head_hi && w.min_gap > -0.002) {
         changed = true;
         on = true;
-        events.push_back({t, "wheel_on_rail", wheel, "handed back to the wheel-rail element", 0});
+        events.push_back({t, "wheel_on_rail", wheel(side), "handed back to the wheel-rail element", 0});
       }
     }
     if (changed) set_wheelset_mask(int(k));
