@@ -14,7 +14,9 @@ constexpr std::size_t kBlockValues = std::size_t(1) << 15;
 }  // namespace
 
 CsvRows::CsvRows(std::ostream* out) : out_(out) {
-  if (out_ != nullptr) worker_ = std::thread(&CsvRows::run, this);
+  if (out_ == nullptr) return;
+  current_.values.reserve(kBlockValues + 1024);
+  worker_ = std::thread(&CsvRows::run, this);
 }
 
 CsvRows::~CsvRows() { finish(); }
@@ -23,13 +25,20 @@ void CsvRows::end_row() {
   if (out_ == nullptr) return;
   current_.row_ends.push_back(std::uint32_t(current_.values.size()));
   if (current_.values.size() < kBlockValues) return;
+  Block next;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     queue_.push_back(std::move(current_));
+    if (!spare_.empty()) {
+      next = std::move(spare_.back());
+      spare_.pop_back();
+    }
   }
   wake_.notify_one();
-  current_ = Block{};
-  current_.values.reserve(kBlockValues + 1024);
+  next.values.clear();
+  next.row_ends.clear();
+  next.values.reserve(kBlockValues + 1024);
+  current_ = std::move(next);
 }
 
 void CsvRows::finish() {
@@ -47,6 +56,7 @@ void CsvRows::finish() {
 
 void CsvRows::run() {
   std::string text;
+  text.reserve(std::size_t(1) << 20);  // a block's text, reused
   for (;;) {
     Block block;
     {
@@ -67,6 +77,8 @@ void CsvRows::run() {
       first = end;
     }
     out_->write(text.data(), std::streamsize(text.size()));
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (spare_.size() < 2) spare_.push_back(std::move(block));
   }
 }
 

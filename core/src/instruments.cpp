@@ -33,6 +33,11 @@ InstrumentRecorder::InstrumentRecorder(const Scenario& scenario, const World& wo
   omega_.assign(bodies_.size(), Vec3::Zero());
   alpha_.assign(bodies_.size(), Vec3::Zero());
   channels_.resize(3 * probes_.size());
+  // The whole run's samples, so that the signals never regrow (and copy).
+  const std::size_t samples =
+      std::size_t(std::lround(scenario.simulation.duration / scenario.simulation.time_step) / every_ + 2);
+  times_.reserve(samples);
+  for (std::vector<double>& c : channels_) c.reserve(samples);
   if (out_ != nullptr) {
     std::string h = "time";
     for (const InstrumentSpec& in : scenario.instruments)

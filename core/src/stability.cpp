@@ -85,6 +85,11 @@ StabilityRecorder::StabilityRecorder(const Scenario& scenario, const World& worl
   sum_y_.resize(wheelsets_.size());
   y_.resize(wheelsets_.size());
   frame_ay_.resize(frames_.size());
+  // A sample a step for the whole run, so that the signals never regrow.
+  const std::size_t samples = std::size_t(std::lround(scenario.simulation.duration / scenario.simulation.time_step) + 2);
+  for (std::vector<double>* v : {&time_, &distance_, &speed_}) v->reserve(samples);
+  for (auto* group : {&sum_y_, &y_, &frame_ay_})
+    for (std::vector<double>& v : *group) v.reserve(samples);
   if (!wheelsets_.empty()) {
     const Vec3 p = world.state(wheelsets_.front()).position;
     x0_ = world.curved_track() ? world.track_point(p).station : p.x();

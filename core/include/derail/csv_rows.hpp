@@ -43,6 +43,9 @@ class CsvRows {
   std::mutex mutex_;
   std::condition_variable wake_;
   std::deque<Block> queue_;
+  // Blocks written, kept for the next rows: a fresh 256 kB block would be
+  // new pages to fault in, each time.
+  std::vector<Block> spare_;
   bool done_ = false;
   std::thread worker_;
 };
