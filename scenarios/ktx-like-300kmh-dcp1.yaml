@@ -10,7 +10,11 @@ description: KTX-like power car and four articulated trailers at 300 km/h, derai
 
 simulation:
   duration: 2 s
-  time_step: 0.5 ms
+  # The step the outcome needs (assumption, measured): at 300 km/h a wheel
+  # moves 42 mm a step at 0.5 ms, too coarse for its strikes on the
+  # sleepers' edges; the 60-case sweep's Type 1 containment is 12 % at
+  # 0.5 ms and 53 / 60 % at 0.25 / 0.125 ms (docs/derailment.md, "300 km/h").
+  time_step: 0.25 ms
 
 output:
   timeseries_rate: 500 Hz
@@ -197,47 +201,47 @@ instrument_rate: 1000 Hz
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g), DCP peak force +-15 %.
 expect:
   max_lateral_deviation:
-    - {point: car_1.wheelset_1, min: 259 mm, max: 328 mm}
-    - {point: car_1.wheelset_2, min: 255 mm, max: 323 mm}
-    - {point: car_1.wheelset_3, min: 259 mm, max: 328 mm}
-    - {point: car_1.wheelset_4, min: 255 mm, max: 322 mm}
+    - {point: car_1.wheelset_1, min: 251 mm, max: 317 mm}
+    - {point: car_1.wheelset_2, min: 257 mm, max: 325 mm}
+    - {point: car_1.wheelset_3, min: 255 mm, max: 323 mm}
+    - {point: car_1.wheelset_4, min: 253 mm, max: 320 mm}
     - {point: car_2.wheelset_1, min: 530 mm, max: 659 mm}
-    - {point: car_2.wheelset_2, min: 486 mm, max: 605 mm}
-    - {point: car_2.wheelset_3, min: 567 mm, max: 704 mm}
-    - {point: car_2.wheelset_4, min: 524 mm, max: 651 mm}
-    - {point: car_3.wheelset_3, min: 320 mm, max: 403 mm}
-    - {point: car_3.wheelset_4, min: 358 mm, max: 448 mm}
-    - {point: car_4.wheelset_3, min: 254 mm, max: 322 mm}
-    - {point: car_4.wheelset_4, min: 252 mm, max: 319 mm}
-    - {point: car_5.wheelset_3, min: 260 mm, max: 329 mm}
-    - {point: car_5.wheelset_4, min: 256 mm, max: 323 mm}
-    - {point: car_1.body.front, min: 342 mm, max: 429 mm}
-    - {point: car_1.body.centre, min: 258 mm, max: 326 mm}
-    - {point: car_1.body.rear, min: 402 mm, max: 503 mm}
-    - {point: car_2.body.front, min: 752 mm, max: 930 mm}
-    - {point: car_2.body.centre, min: 764 mm, max: 945 mm}
-    - {point: car_2.body.rear, min: 778 mm, max: 962 mm}
-    - {point: car_3.body.front, min: 794 mm, max: 982 mm}
-    - {point: car_3.body.centre, min: 709 mm, max: 877 mm}
-    - {point: car_3.body.rear, min: 623 mm, max: 773 mm}
-    - {point: car_4.body.front, min: 546 mm, max: 678 mm}
-    - {point: car_4.body.centre, min: 440 mm, max: 549 mm}
-    - {point: car_4.body.rear, min: 372 mm, max: 465 mm}
-    - {point: car_5.body.front, min: 255 mm, max: 322 mm}
-    - {point: car_5.body.centre, min: 281 mm, max: 355 mm}
-    - {point: car_5.body.rear, min: 382 mm, max: 478 mm}
+    - {point: car_2.wheelset_2, min: 430 mm, max: 536 mm}
+    - {point: car_2.wheelset_3, min: 303 mm, max: 381 mm}
+    - {point: car_2.wheelset_4, min: 308 mm, max: 388 mm}
+    - {point: car_3.wheelset_3, min: 301 mm, max: 379 mm}
+    - {point: car_3.wheelset_4, min: 316 mm, max: 397 mm}
+    - {point: car_4.wheelset_3, min: 251 mm, max: 318 mm}
+    - {point: car_4.wheelset_4, min: 250 mm, max: 317 mm}
+    - {point: car_5.wheelset_3, min: 272 mm, max: 344 mm}
+    - {point: car_5.wheelset_4, min: 263 mm, max: 332 mm}
+    - {point: car_1.body.front, min: 349 mm, max: 438 mm}
+    - {point: car_1.body.centre, min: 234 mm, max: 297 mm}
+    - {point: car_1.body.rear, min: 394 mm, max: 493 mm}
+    - {point: car_2.body.front, min: 763 mm, max: 944 mm}
+    - {point: car_2.body.centre, min: 622 mm, max: 771 mm}
+    - {point: car_2.body.rear, min: 554 mm, max: 688 mm}
+    - {point: car_3.body.front, min: 488 mm, max: 607 mm}
+    - {point: car_3.body.centre, min: 422 mm, max: 527 mm}
+    - {point: car_3.body.rear, min: 527 mm, max: 656 mm}
+    - {point: car_4.body.front, min: 560 mm, max: 696 mm}
+    - {point: car_4.body.centre, min: 393 mm, max: 491 mm}
+    - {point: car_4.body.rear, min: 360 mm, max: 451 mm}
+    - {point: car_5.body.front, min: 266 mm, max: 337 mm}
+    - {point: car_5.body.centre, min: 313 mm, max: 394 mm}
+    - {point: car_5.body.rear, min: 388 mm, max: 486 mm}
   peak_acceleration:
-    - {sensor: power_car, filter: butterworth-40Hz, axis: x, min: 1.18 g, max: 3.02 g}
-    - {sensor: power_car, filter: butterworth-40Hz, axis: y, min: 0.70 g, max: 2.30 g}
-    - {sensor: power_car, filter: butterworth-40Hz, axis: z, min: 3.58 g, max: 6.62 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: x, min: 2.20 g, max: 4.56 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: y, min: 0.79 g, max: 2.43 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: z, min: 6.71 g, max: 11.32 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 0.32 g, max: 1.72 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: y, min: 2.75 g, max: 5.38 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: z, min: 1.09 g, max: 2.89 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 0.33 g, max: 1.74 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: y, min: 2.86 g, max: 5.54 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: z, min: 1.62 g, max: 3.67 g}
-  dcp_peak_force: {min: 176 kN, max: 238 kN}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: x, min: 0.68 g, max: 2.27 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: y, min: 0.92 g, max: 2.63 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: z, min: 1.42 g, max: 3.38 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: x, min: 0.82 g, max: 2.49 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: y, min: 0.96 g, max: 2.69 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: z, min: 2.37 g, max: 4.81 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 0.00 g, max: 1.26 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: y, min: 3.06 g, max: 5.84 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: z, min: 0.64 g, max: 2.20 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 0.01 g, max: 1.27 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: y, min: 3.18 g, max: 6.02 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: z, min: 1.58 g, max: 3.62 g}
+  dcp_peak_force: {min: 130 kN, max: 176 kN}
   contained: true

@@ -10,7 +10,11 @@ description: KTX-like power car and four articulated trailers at 300 km/h, derai
 
 simulation:
   duration: 2 s
-  time_step: 0.5 ms
+  # The step the outcome needs (assumption, measured): at 300 km/h a wheel
+  # moves 42 mm a step at 0.5 ms, too coarse for its strikes on the
+  # sleepers' edges; the 60-case sweep's Type 1 containment is 12 % at
+  # 0.5 ms and 53 / 60 % at 0.25 / 0.125 ms (docs/derailment.md, "300 km/h").
+  time_step: 0.25 ms
 
 output:
   timeseries_rate: 500 Hz
@@ -197,47 +201,47 @@ instrument_rate: 1000 Hz
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g), DCP peak force +-15 %.
 expect:
   max_lateral_deviation:
-    - {point: car_1.wheelset_1, min: 369 mm, max: 462 mm}
-    - {point: car_1.wheelset_2, min: 348 mm, max: 436 mm}
-    - {point: car_1.wheelset_3, min: 440 mm, max: 549 mm}
-    - {point: car_1.wheelset_4, min: 388 mm, max: 486 mm}
-    - {point: car_2.wheelset_1, min: 334 mm, max: 420 mm}
-    - {point: car_2.wheelset_2, min: 310 mm, max: 390 mm}
-    - {point: car_2.wheelset_3, min: 349 mm, max: 437 mm}
-    - {point: car_2.wheelset_4, min: 332 mm, max: 417 mm}
-    - {point: car_3.wheelset_3, min: 354 mm, max: 444 mm}
-    - {point: car_3.wheelset_4, min: 362 mm, max: 453 mm}
-    - {point: car_4.wheelset_3, min: 393 mm, max: 491 mm}
-    - {point: car_4.wheelset_4, min: 379 mm, max: 474 mm}
-    - {point: car_5.wheelset_3, min: 416 mm, max: 520 mm}
-    - {point: car_5.wheelset_4, min: 337 mm, max: 423 mm}
-    - {point: car_1.body.front, min: 350 mm, max: 439 mm}
-    - {point: car_1.body.centre, min: 350 mm, max: 439 mm}
-    - {point: car_1.body.rear, min: 427 mm, max: 533 mm}
-    - {point: car_2.body.front, min: 302 mm, max: 380 mm}
-    - {point: car_2.body.centre, min: 307 mm, max: 386 mm}
-    - {point: car_2.body.rear, min: 343 mm, max: 430 mm}
-    - {point: car_3.body.front, min: 404 mm, max: 505 mm}
-    - {point: car_3.body.centre, min: 374 mm, max: 468 mm}
-    - {point: car_3.body.rear, min: 370 mm, max: 463 mm}
-    - {point: car_4.body.front, min: 359 mm, max: 449 mm}
-    - {point: car_4.body.centre, min: 380 mm, max: 476 mm}
-    - {point: car_4.body.rear, min: 418 mm, max: 522 mm}
-    - {point: car_5.body.front, min: 443 mm, max: 552 mm}
-    - {point: car_5.body.centre, min: 449 mm, max: 560 mm}
-    - {point: car_5.body.rear, min: 469 mm, max: 584 mm}
+    - {point: car_1.wheelset_1, min: 336 mm, max: 422 mm}
+    - {point: car_1.wheelset_2, min: 353 mm, max: 443 mm}
+    - {point: car_1.wheelset_3, min: 394 mm, max: 492 mm}
+    - {point: car_1.wheelset_4, min: 306 mm, max: 385 mm}
+    - {point: car_2.wheelset_1, min: 344 mm, max: 432 mm}
+    - {point: car_2.wheelset_2, min: 347 mm, max: 435 mm}
+    - {point: car_2.wheelset_3, min: 395 mm, max: 494 mm}
+    - {point: car_2.wheelset_4, min: 376 mm, max: 471 mm}
+    - {point: car_3.wheelset_3, min: 397 mm, max: 496 mm}
+    - {point: car_3.wheelset_4, min: 385 mm, max: 482 mm}
+    - {point: car_4.wheelset_3, min: 563 mm, max: 699 mm}
+    - {point: car_4.wheelset_4, min: 429 mm, max: 536 mm}
+    - {point: car_5.wheelset_3, min: 639 mm, max: 792 mm}
+    - {point: car_5.wheelset_4, min: 416 mm, max: 519 mm}
+    - {point: car_1.body.front, min: 356 mm, max: 447 mm}
+    - {point: car_1.body.centre, min: 302 mm, max: 380 mm}
+    - {point: car_1.body.rear, min: 377 mm, max: 472 mm}
+    - {point: car_2.body.front, min: 290 mm, max: 365 mm}
+    - {point: car_2.body.centre, min: 346 mm, max: 435 mm}
+    - {point: car_2.body.rear, min: 427 mm, max: 534 mm}
+    - {point: car_3.body.front, min: 431 mm, max: 538 mm}
+    - {point: car_3.body.centre, min: 425 mm, max: 531 mm}
+    - {point: car_3.body.rear, min: 425 mm, max: 530 mm}
+    - {point: car_4.body.front, min: 444 mm, max: 554 mm}
+    - {point: car_4.body.centre, min: 450 mm, max: 561 mm}
+    - {point: car_4.body.rear, min: 473 mm, max: 589 mm}
+    - {point: car_5.body.front, min: 507 mm, max: 631 mm}
+    - {point: car_5.body.centre, min: 517 mm, max: 643 mm}
+    - {point: car_5.body.rear, min: 530 mm, max: 659 mm}
   peak_acceleration:
-    - {sensor: power_car, filter: butterworth-40Hz, axis: x, min: 0.04 g, max: 1.32 g}
-    - {sensor: power_car, filter: butterworth-40Hz, axis: y, min: 0.19 g, max: 1.54 g}
-    - {sensor: power_car, filter: butterworth-40Hz, axis: z, min: 0.00 g, max: 1.22 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: x, min: 0.27 g, max: 1.66 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: y, min: 0.55 g, max: 2.08 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: z, min: 0.27 g, max: 1.65 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 0.16 g, max: 1.49 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: y, min: 0.63 g, max: 2.19 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: z, min: 2.30 g, max: 4.69 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 0.45 g, max: 1.93 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: y, min: 1.81 g, max: 3.96 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: z, min: 4.93 g, max: 8.65 g}
-  dcp_peak_force: {min: 296 kN, max: 401 kN}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: x, min: 0.02 g, max: 1.28 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: y, min: 0.46 g, max: 1.94 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: z, min: 0.01 g, max: 1.27 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: x, min: 0.09 g, max: 1.38 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: y, min: 0.46 g, max: 1.95 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: z, min: 0.29 g, max: 1.69 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 0.23 g, max: 1.59 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: y, min: 1.23 g, max: 3.10 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: z, min: 2.82 g, max: 5.48 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 0.84 g, max: 2.52 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: y, min: 1.35 g, max: 3.28 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: z, min: 4.67 g, max: 8.25 g}
+  dcp_peak_force: {min: 265 kN, max: 359 kN}
   contained: false

@@ -10,7 +10,11 @@ description: KTX-like power car and four articulated trailers at 300 km/h, derai
 
 simulation:
   duration: 2 s
-  time_step: 0.5 ms
+  # The step the outcome needs (assumption, measured): at 300 km/h a wheel
+  # moves 42 mm a step at 0.5 ms, too coarse for its strikes on the
+  # sleepers' edges; the 60-case sweep's Type 1 containment is 12 % at
+  # 0.5 ms and 53 / 60 % at 0.25 / 0.125 ms (docs/derailment.md, "300 km/h").
+  time_step: 0.25 ms
 
 output:
   timeseries_rate: 500 Hz
@@ -201,47 +205,47 @@ instrument_rate: 1000 Hz
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g), DCP peak force +-15 %.
 expect:
   max_lateral_deviation:
-    - {point: car_1.wheelset_1, min: 332 mm, max: 417 mm}
-    - {point: car_1.wheelset_2, min: 267 mm, max: 338 mm}
-    - {point: car_1.wheelset_3, min: 319 mm, max: 401 mm}
-    - {point: car_1.wheelset_4, min: 265 mm, max: 335 mm}
+    - {point: car_1.wheelset_1, min: 330 mm, max: 414 mm}
+    - {point: car_1.wheelset_2, min: 273 mm, max: 345 mm}
+    - {point: car_1.wheelset_3, min: 307 mm, max: 386 mm}
+    - {point: car_1.wheelset_4, min: 276 mm, max: 349 mm}
     - {point: car_2.wheelset_1, min: 337 mm, max: 423 mm}
-    - {point: car_2.wheelset_2, min: 322 mm, max: 405 mm}
-    - {point: car_2.wheelset_3, min: 326 mm, max: 409 mm}
-    - {point: car_2.wheelset_4, min: 307 mm, max: 386 mm}
-    - {point: car_3.wheelset_3, min: 329 mm, max: 413 mm}
-    - {point: car_3.wheelset_4, min: 310 mm, max: 389 mm}
-    - {point: car_4.wheelset_3, min: 325 mm, max: 408 mm}
-    - {point: car_4.wheelset_4, min: 321 mm, max: 403 mm}
-    - {point: car_5.wheelset_3, min: 344 mm, max: 431 mm}
-    - {point: car_5.wheelset_4, min: 322 mm, max: 405 mm}
-    - {point: car_1.body.front, min: 189 mm, max: 242 mm}
-    - {point: car_1.body.centre, min: 199 mm, max: 254 mm}
-    - {point: car_1.body.rear, min: 209 mm, max: 267 mm}
-    - {point: car_2.body.front, min: 301 mm, max: 380 mm}
-    - {point: car_2.body.centre, min: 243 mm, max: 308 mm}
-    - {point: car_2.body.rear, min: 285 mm, max: 359 mm}
-    - {point: car_3.body.front, min: 235 mm, max: 298 mm}
-    - {point: car_3.body.centre, min: 221 mm, max: 282 mm}
-    - {point: car_3.body.rear, min: 262 mm, max: 332 mm}
-    - {point: car_4.body.front, min: 240 mm, max: 305 mm}
-    - {point: car_4.body.centre, min: 193 mm, max: 247 mm}
-    - {point: car_4.body.rear, min: 257 mm, max: 325 mm}
-    - {point: car_5.body.front, min: 253 mm, max: 320 mm}
-    - {point: car_5.body.centre, min: 164 mm, max: 212 mm}
-    - {point: car_5.body.rear, min: 231 mm, max: 294 mm}
+    - {point: car_2.wheelset_2, min: 324 mm, max: 407 mm}
+    - {point: car_2.wheelset_3, min: 322 mm, max: 404 mm}
+    - {point: car_2.wheelset_4, min: 303 mm, max: 382 mm}
+    - {point: car_3.wheelset_3, min: 306 mm, max: 385 mm}
+    - {point: car_3.wheelset_4, min: 295 mm, max: 372 mm}
+    - {point: car_4.wheelset_3, min: 313 mm, max: 393 mm}
+    - {point: car_4.wheelset_4, min: 305 mm, max: 384 mm}
+    - {point: car_5.wheelset_3, min: 310 mm, max: 391 mm}
+    - {point: car_5.wheelset_4, min: 294 mm, max: 370 mm}
+    - {point: car_1.body.front, min: 170 mm, max: 219 mm}
+    - {point: car_1.body.centre, min: 187 mm, max: 240 mm}
+    - {point: car_1.body.rear, min: 208 mm, max: 266 mm}
+    - {point: car_2.body.front, min: 307 mm, max: 386 mm}
+    - {point: car_2.body.centre, min: 237 mm, max: 301 mm}
+    - {point: car_2.body.rear, min: 291 mm, max: 366 mm}
+    - {point: car_3.body.front, min: 241 mm, max: 305 mm}
+    - {point: car_3.body.centre, min: 217 mm, max: 276 mm}
+    - {point: car_3.body.rear, min: 250 mm, max: 317 mm}
+    - {point: car_4.body.front, min: 219 mm, max: 279 mm}
+    - {point: car_4.body.centre, min: 196 mm, max: 251 mm}
+    - {point: car_4.body.rear, min: 248 mm, max: 314 mm}
+    - {point: car_5.body.front, min: 254 mm, max: 321 mm}
+    - {point: car_5.body.centre, min: 152 mm, max: 197 mm}
+    - {point: car_5.body.rear, min: 211 mm, max: 269 mm}
   peak_acceleration:
-    - {sensor: power_car, filter: butterworth-40Hz, axis: x, min: 0.34 g, max: 1.76 g}
-    - {sensor: power_car, filter: butterworth-40Hz, axis: y, min: 0.12 g, max: 1.43 g}
-    - {sensor: power_car, filter: butterworth-40Hz, axis: z, min: 2.10 g, max: 4.39 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: x, min: 3.41 g, max: 6.37 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: y, min: 0.33 g, max: 1.75 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: z, min: 10.66 g, max: 17.24 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 0.43 g, max: 1.89 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: y, min: 0.72 g, max: 2.34 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: z, min: 3.64 g, max: 6.71 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 3.26 g, max: 6.14 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: y, min: 1.44 g, max: 3.41 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: z, min: 19.53 g, max: 30.54 g}
-  dcp_peak_force: {min: 246 kN, max: 333 kN}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: x, min: 0.46 g, max: 1.93 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: y, min: 0.05 g, max: 1.32 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: z, min: 1.65 g, max: 3.72 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: x, min: 2.50 g, max: 5.00 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: y, min: 0.65 g, max: 2.22 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: z, min: 8.32 g, max: 13.74 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 0.56 g, max: 2.10 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: y, min: 0.59 g, max: 2.13 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: z, min: 2.14 g, max: 4.45 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 2.04 g, max: 4.30 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: y, min: 2.27 g, max: 4.65 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: z, min: 12.79 g, max: 20.44 g}
+  dcp_peak_force: {min: 244 kN, max: 331 kN}
   contained: false

@@ -10,7 +10,11 @@ description: KTX-like power car and four articulated trailers at 300 km/h, derai
 
 simulation:
   duration: 2 s
-  time_step: 0.5 ms
+  # The step the outcome needs (assumption, measured): at 300 km/h a wheel
+  # moves 42 mm a step at 0.5 ms, too coarse for its strikes on the
+  # sleepers' edges; the 60-case sweep's Type 1 containment is 12 % at
+  # 0.5 ms and 53 / 60 % at 0.25 / 0.125 ms (docs/derailment.md, "300 km/h").
+  time_step: 0.25 ms
 
 output:
   timeseries_rate: 500 Hz
@@ -188,46 +192,46 @@ instrument_rate: 1000 Hz
 # from this scenario's own run: lateral deviation +-(10 % + 5 mm), peak acceleration +-(20 % + 0.5 g).
 expect:
   max_lateral_deviation:
-    - {point: car_1.wheelset_1, min: 617 mm, max: 766 mm}
-    - {point: car_1.wheelset_2, min: 700 mm, max: 867 mm}
-    - {point: car_1.wheelset_3, min: 804 mm, max: 993 mm}
-    - {point: car_1.wheelset_4, min: 805 mm, max: 995 mm}
-    - {point: car_2.wheelset_1, min: 806 mm, max: 996 mm}
-    - {point: car_2.wheelset_2, min: 805 mm, max: 996 mm}
-    - {point: car_2.wheelset_3, min: 803 mm, max: 992 mm}
-    - {point: car_2.wheelset_4, min: 804 mm, max: 993 mm}
-    - {point: car_3.wheelset_3, min: 548 mm, max: 681 mm}
-    - {point: car_3.wheelset_4, min: 604 mm, max: 749 mm}
-    - {point: car_4.wheelset_3, min: 485 mm, max: 604 mm}
-    - {point: car_4.wheelset_4, min: 573 mm, max: 711 mm}
-    - {point: car_5.wheelset_3, min: 578 mm, max: 717 mm}
-    - {point: car_5.wheelset_4, min: 525 mm, max: 653 mm}
-    - {point: car_1.body.front, min: 622 mm, max: 771 mm}
-    - {point: car_1.body.centre, min: 657 mm, max: 814 mm}
-    - {point: car_1.body.rear, min: 937 mm, max: 1156 mm}
-    - {point: car_2.body.front, min: 814 mm, max: 1006 mm}
+    - {point: car_1.wheelset_1, min: 654 mm, max: 811 mm}
+    - {point: car_1.wheelset_2, min: 708 mm, max: 876 mm}
+    - {point: car_1.wheelset_3, min: 828 mm, max: 1023 mm}
+    - {point: car_1.wheelset_4, min: 818 mm, max: 1011 mm}
+    - {point: car_2.wheelset_1, min: 1005 mm, max: 1240 mm}
+    - {point: car_2.wheelset_2, min: 998 mm, max: 1231 mm}
+    - {point: car_2.wheelset_3, min: 817 mm, max: 1010 mm}
+    - {point: car_2.wheelset_4, min: 814 mm, max: 1007 mm}
+    - {point: car_3.wheelset_3, min: 778 mm, max: 962 mm}
+    - {point: car_3.wheelset_4, min: 785 mm, max: 970 mm}
+    - {point: car_4.wheelset_3, min: 803 mm, max: 993 mm}
+    - {point: car_4.wheelset_4, min: 804 mm, max: 993 mm}
+    - {point: car_5.wheelset_3, min: 766 mm, max: 947 mm}
+    - {point: car_5.wheelset_4, min: 651 mm, max: 807 mm}
+    - {point: car_1.body.front, min: 665 mm, max: 824 mm}
+    - {point: car_1.body.centre, min: 790 mm, max: 976 mm}
+    - {point: car_1.body.rear, min: 974 mm, max: 1201 mm}
+    - {point: car_2.body.front, min: 856 mm, max: 1058 mm}
     - {point: car_2.body.centre, min: 822 mm, max: 1016 mm}
-    - {point: car_2.body.rear, min: 836 mm, max: 1032 mm}
-    - {point: car_3.body.front, min: 848 mm, max: 1047 mm}
-    - {point: car_3.body.centre, min: 709 mm, max: 878 mm}
-    - {point: car_3.body.rear, min: 585 mm, max: 727 mm}
-    - {point: car_4.body.front, min: 589 mm, max: 732 mm}
-    - {point: car_4.body.centre, min: 544 mm, max: 676 mm}
-    - {point: car_4.body.rear, min: 499 mm, max: 621 mm}
-    - {point: car_5.body.front, min: 638 mm, max: 791 mm}
-    - {point: car_5.body.centre, min: 648 mm, max: 803 mm}
-    - {point: car_5.body.rear, min: 660 mm, max: 818 mm}
+    - {point: car_2.body.rear, min: 799 mm, max: 988 mm}
+    - {point: car_3.body.front, min: 865 mm, max: 1068 mm}
+    - {point: car_3.body.centre, min: 769 mm, max: 951 mm}
+    - {point: car_3.body.rear, min: 771 mm, max: 953 mm}
+    - {point: car_4.body.front, min: 772 mm, max: 954 mm}
+    - {point: car_4.body.centre, min: 777 mm, max: 961 mm}
+    - {point: car_4.body.rear, min: 783 mm, max: 968 mm}
+    - {point: car_5.body.front, min: 804 mm, max: 994 mm}
+    - {point: car_5.body.centre, min: 742 mm, max: 918 mm}
+    - {point: car_5.body.rear, min: 680 mm, max: 842 mm}
   peak_acceleration:
-    - {sensor: power_car, filter: butterworth-40Hz, axis: x, min: 1.12 g, max: 2.92 g}
-    - {sensor: power_car, filter: butterworth-40Hz, axis: y, min: 1.04 g, max: 2.81 g}
-    - {sensor: power_car, filter: butterworth-40Hz, axis: z, min: 3.10 g, max: 5.89 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: x, min: 1.66 g, max: 3.74 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: y, min: 2.66 g, max: 5.24 g}
-    - {sensor: power_car, filter: butterworth-180Hz, axis: z, min: 3.84 g, max: 7.01 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 0.44 g, max: 1.91 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: y, min: 1.63 g, max: 3.70 g}
-    - {sensor: trailer_1, filter: butterworth-40Hz, axis: z, min: 2.32 g, max: 4.74 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 0.55 g, max: 2.07 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: y, min: 1.66 g, max: 3.74 g}
-    - {sensor: trailer_1, filter: butterworth-180Hz, axis: z, min: 4.42 g, max: 7.87 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: x, min: 1.33 g, max: 3.25 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: y, min: 0.47 g, max: 1.96 g}
+    - {sensor: power_car, filter: butterworth-40Hz, axis: z, min: 3.17 g, max: 6.01 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: x, min: 1.70 g, max: 3.80 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: y, min: 1.22 g, max: 3.08 g}
+    - {sensor: power_car, filter: butterworth-180Hz, axis: z, min: 4.16 g, max: 7.49 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: x, min: 0.59 g, max: 2.13 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: y, min: 1.56 g, max: 3.59 g}
+    - {sensor: trailer_1, filter: butterworth-40Hz, axis: z, min: 1.15 g, max: 2.97 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: x, min: 0.74 g, max: 2.36 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: y, min: 1.59 g, max: 3.64 g}
+    - {sensor: trailer_1, filter: butterworth-180Hz, axis: z, min: 2.10 g, max: 4.39 g}
   contained: true
