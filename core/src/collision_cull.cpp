@@ -219,7 +219,8 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
     const btCollisionObjectWrapper* other = a_is_cylinder ? b : a;
     if (apart(cyl, other, gap) || (getManifold() && hull_apart(cyl, other, gap, separating_axis_))) {
       // What Bullet does when GJK finds the shapes apart: drop the old points.
-      btManifoldArray manifolds;
+      static thread_local btManifoldArray manifolds;  // kept: no allocation per call
+      manifolds.resize(0);
       getAllContactManifolds(manifolds);
       for (int i = 0; i < manifolds.size(); ++i) {
         if (manifolds[i]->getNumContacts() == 0) continue;
