@@ -4,18 +4,24 @@
 #include <array>
 #include <cmath>
 #include <optional>
+#include <vector>
 
 #include "derail/cylinder_contact.hpp"
 
 #include <BulletCollision/BroadphaseCollision/btBroadphaseProxy.h>
+#include <BulletCollision/CollisionDispatch/btCollisionConfiguration.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/BroadphaseCollision/btDbvt.h>
 #include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
+#include <BulletCollision/CollisionDispatch/btCompoundCollisionAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <LinearMath/btPoolAllocator.h>
 
 namespace derail {
 
@@ -240,14 +246,22 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
   btVector3 separating_axis_{0, 0, 0};  // the direction that last proved a hull apart
 };
 
+// An algorithm's memory: from the dispatcher's pool when it fits the pool's
+// elements (the pool does not check), else from the heap; the dispatcher
+// frees either (freeCollisionAlgorithm tells them apart).
+void* algorithm_memory(btDispatcher* d, std::size_t size, int pool_element) {
+  return int(size) <= pool_element ? d->allocateCollisionAlgorithm(int(size)) : btAlignedAlloc(size, 16);
+}
+
 struct CulledCreateFunc : public btCollisionAlgorithmCreateFunc {
   btConvexPenetrationDepthSolver* solver = nullptr;
   bool closed_form = false;
+  int pool_element = 0;
   btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
                                                  const btCollisionObjectWrapper* a,
                                                  const btCollisionObjectWrapper* b) override {
     // Bullet's defaults for convex pairs: no perturbation.
-    void* mem = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(CulledConvexAlgorithm));
+    void* mem = algorithm_memory(ci.m_dispatcher1, sizeof(CulledConvexAlgorithm), pool_element);
     btPersistentManifold* own = nullptr;
     if (closed_form && !ci.m_manifold)
       own = ci.m_dispatcher1->getNewManifold(a->getCollisionObject(), b->getCollisionObject());
@@ -257,11 +271,155 @@ struct CulledCreateFunc : public btCollisionAlgorithmCreateFunc {
   }
 };
 
+// Bullet's compound algorithm (btCompoundCollisionAlgorithm, 3.24), the
+// same steps in the same order on the same numbers, less its repeated
+// bookkeeping: per pair it computed the other shape's bounding box once per
+// child and once more per child algorithm, and each child's world transform
+// and box twice, and walked the compound's AABB tree with a node stack. Here
+// the tree's leaves are listed once in the order its walk visits them (a
+// leaf's box meeting the query's implies its parents' do: they contain it),
+// and each transform and box is computed once. A wheelset's five children
+// against a dozen track objects: 70 000 instructions a step of a derailed
+// wagon's. Any case it does not repeat (no tree, a closest-point query, a
+// child pair callback) goes to Bullet's own.
+class LeanCompoundAlgorithm : public btCompoundCollisionAlgorithm {
+ public:
+  using btCompoundCollisionAlgorithm::btCompoundCollisionAlgorithm;
+
+  void processCollision(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
+                        const btDispatcherInfo& info, btManifoldResult* result) override {
+    const btCollisionObjectWrapper* compound_wrap = m_isSwapped ? body1 : body0;
+    const btCollisionObjectWrapper* other_wrap = m_isSwapped ? body0 : body1;
+    const auto* compound = static_cast<const btCompoundShape*>(compound_wrap->getCollisionShape());
+    const btDbvt* tree = compound->getDynamicAabbTree();
+    if (!tree || result->m_closestPointDistanceThreshold != 0 || gCompoundChildShapePairCallback ||
+        compound->getUpdateRevision() != m_compoundShapeRevision || leaves_revision_ != m_compoundShapeRevision)
+      return bullets_own(body0, body1, info, result, compound);
+    const int n = m_childCollisionAlgorithms.size();
+    if (n == 0) return;
+
+    // Every child manifold's points refreshed first, as Bullet does.
+    for (int i = 0; i < n; ++i) {
+      if (!m_childCollisionAlgorithms[i]) continue;
+      manifolds_.resize(0);
+      m_childCollisionAlgorithms[i]->getAllContactManifolds(manifolds_);
+      for (int m = 0; m < manifolds_.size(); ++m)
+        if (manifolds_[m]->getNumContacts()) {
+          result->setPersistentManifold(manifolds_[m]);
+          result->refreshContactPoints();
+          result->setPersistentManifold(nullptr);
+        }
+    }
+
+    const btTransform& compound_world = compound_wrap->getWorldTransform();
+    const btTransform other_in_compound = compound_world.inverse() * other_wrap->getWorldTransform();
+    btVector3 local_lo, local_hi;
+    other_wrap->getCollisionShape()->getAabb(other_in_compound, local_lo, local_hi);
+    const btDbvtVolume bounds = btDbvtVolume::FromMM(local_lo, local_hi);
+    btVector3 other_lo, other_hi;
+    other_wrap->getCollisionShape()->getAabb(other_wrap->getWorldTransform(), other_lo, other_hi);
+    children_.resize(size_t(n));
+    for (Child& c : children_) c.known = false;
+    auto child_at = [&](int i) -> Child& {
+      Child& c = children_[size_t(i)];
+      if (!c.known) {
+        c.world = compound_world * compound->getChildTransform(i);
+        compound->getChildShape(i)->getAabb(c.world, c.lo, c.hi);
+        c.known = true;
+      }
+      return c;
+    };
+
+    for (const btDbvtNode* leaf : leaves_) {
+      if (!Intersect(leaf->volume, bounds)) continue;
+      const int i = leaf->dataAsInt;
+      Child& c = child_at(i);
+      if (!TestAabbAgainstAabb2(c.lo, c.hi, other_lo, other_hi)) continue;
+      const btCollisionShape* shape = compound->getChildShape(i);
+      btTransform pre = compound->getChildTransform(i);
+      if (compound_wrap->m_preTransform) pre = pre * (*compound_wrap->m_preTransform);
+      const btCollisionObjectWrapper child_wrap(compound_wrap, shape, compound_wrap->getCollisionObject(), c.world, pre,
+                                                -1, i);
+      if (!m_childCollisionAlgorithms[i])
+        m_childCollisionAlgorithms[i] =
+            m_dispatcher->findAlgorithm(&child_wrap, other_wrap, m_sharedManifold, BT_CONTACT_POINT_ALGORITHMS);
+      const bool first = result->getBody0Internal() == compound_wrap->getCollisionObject();
+      const btCollisionObjectWrapper* kept = first ? result->getBody0Wrap() : result->getBody1Wrap();
+      if (first) {
+        result->setBody0Wrap(&child_wrap);
+        result->setShapeIdentifiersA(-1, i);
+      } else {
+        result->setBody1Wrap(&child_wrap);
+        result->setShapeIdentifiersB(-1, i);
+      }
+      m_childCollisionAlgorithms[i]->processCollision(&child_wrap, other_wrap, info, result);
+      if (first) result->setBody0Wrap(kept);
+      else result->setBody1Wrap(kept);
+    }
+
+    // A child whose box no longer meets the other's loses its algorithm.
+    for (int i = 0; i < n; ++i) {
+      if (!m_childCollisionAlgorithms[i]) continue;
+      const Child& c = child_at(i);
+      if (TestAabbAgainstAabb2(c.lo, c.hi, other_lo, other_hi)) continue;
+      m_childCollisionAlgorithms[i]->~btCollisionAlgorithm();
+      m_dispatcher->freeCollisionAlgorithm(m_childCollisionAlgorithms[i]);
+      m_childCollisionAlgorithms[i] = nullptr;
+    }
+  }
+
+ private:
+  struct Child {
+    btTransform world;
+    btVector3 lo, hi;
+    bool known = false;
+  };
+
+  // Bullet's own processing, then the tree's leaves in its walk's order
+  // (a stack: the second child is popped first) for the next calls.
+  void bullets_own(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
+                   const btDispatcherInfo& info, btManifoldResult* result, const btCompoundShape* compound) {
+    btCompoundCollisionAlgorithm::processCollision(body0, body1, info, result);
+    leaves_.clear();
+    if (const btDbvt* tree = compound->getDynamicAabbTree(); tree && tree->m_root) {
+      std::vector<const btDbvtNode*> stack{tree->m_root};
+      while (!stack.empty()) {
+        const btDbvtNode* node = stack.back();
+        stack.pop_back();
+        if (node->isinternal()) {
+          stack.push_back(node->childs[0]);
+          stack.push_back(node->childs[1]);
+        } else {
+          leaves_.push_back(node);
+        }
+      }
+    }
+    leaves_revision_ = m_compoundShapeRevision;
+  }
+
+  btManifoldArray manifolds_;
+  std::vector<Child> children_;
+  std::vector<const btDbvtNode*> leaves_;
+  int leaves_revision_ = -1;
+};
+
+struct LeanCompoundCreateFunc : public btCollisionAlgorithmCreateFunc {
+  bool swapped = false;
+  int pool_element = 0;
+  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
+                                                 const btCollisionObjectWrapper* a,
+                                                 const btCollisionObjectWrapper* b) override {
+    void* mem = algorithm_memory(ci.m_dispatcher1, sizeof(LeanCompoundAlgorithm), pool_element);
+    return new (mem) LeanCompoundAlgorithm(ci, a, b, swapped);
+  }
+};
+
 }  // namespace
 
 struct CollisionCull::Impl {
   btGjkEpaPenetrationDepthSolver solver;  // as btDefaultCollisionConfiguration's
   CulledCreateFunc create;
+  LeanCompoundCreateFunc compound, compound_swapped;
 };
 
 CollisionCull::CollisionCull() : impl_(std::make_unique<Impl>()) {
@@ -270,11 +428,17 @@ CollisionCull::CollisionCull() : impl_(std::make_unique<Impl>()) {
 
 CollisionCull::~CollisionCull() = default;
 
-void CollisionCull::install(btCollisionDispatcher& dispatcher, bool closed_form) {
+void CollisionCull::install(btCollisionDispatcher& dispatcher, bool closed_form, bool lean_compound) {
+  const int pool_element = dispatcher.getCollisionConfiguration()->getCollisionAlgorithmPool()->getElementSize();
   impl_->create.closed_form = closed_form;
+  impl_->create.pool_element = impl_->compound.pool_element = impl_->compound_swapped.pool_element = pool_element;
+  impl_->compound_swapped.swapped = true;
   for (int other : {BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE}) {
     dispatcher.registerCollisionCreateFunc(CYLINDER_SHAPE_PROXYTYPE, other, &impl_->create);
     dispatcher.registerCollisionCreateFunc(other, CYLINDER_SHAPE_PROXYTYPE, &impl_->create);
+    if (!lean_compound) continue;
+    dispatcher.registerCollisionCreateFunc(COMPOUND_SHAPE_PROXYTYPE, other, &impl_->compound);
+    dispatcher.registerCollisionCreateFunc(other, COMPOUND_SHAPE_PROXYTYPE, &impl_->compound_swapped);
   }
 }
 

@@ -13,7 +13,8 @@
 // cannot prove apart goes to Bullet's own convex-convex algorithm, unchanged,
 // unless (simulation.narrow_phase: closed_form) it is a cylinder on a box
 // whose contact the closed form of derail/cylinder_contact.hpp proves
-// exact (docs/model.md "The narrow phase").
+// exact (docs/model.md "The narrow phase"). It also installs a compound
+// algorithm that is Bullet's, step for step, without its repeated work.
 #pragma once
 
 #include <memory>
@@ -37,8 +38,11 @@ class CollisionCull {
   // dispatcher through the test; with `closed_form`, a cylinder's contact
   // on a box is then found in closed form where that is exact
   // (cylinder_box_contact), GJK finding the rest, and each pair's manifold
-  // is made with its algorithm. Call before any collision object exists.
-  void install(btCollisionDispatcher& dispatcher, bool closed_form);
+  // is made with its algorithm. Compound-box and compound-hull pairs go
+  // through Bullet's compound algorithm less its repeated bookkeeping, the
+  // same bit for bit (`lean_compound`; false only to test that). Call
+  // before any collision object exists.
+  void install(btCollisionDispatcher& dispatcher, bool closed_form, bool lean_compound = true);
 
  private:
   struct Impl;

@@ -19,6 +19,7 @@
 #include <BulletCollision/CollisionDispatch/btCollisionWorld.h>
 #include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
@@ -483,6 +484,111 @@ TEST(FaceContact, TheCullChangesNoContactOnARailHead) {
   // The flange met the head often, and left it often.
   EXPECT_GT(touching, 400);
   EXPECT_LT(touching, 3600);
+}
+
+// The compound algorithm CollisionCull installs (Bullet's own, less its
+// repeated bookkeeping) changes nothing either (the cull in place in both
+// worlds): a wheelset (two treads, two
+// flanges and an axle, as world_build.cpp makes it) tumbling over three
+// sleepers, a clamp and a rail head for 4000 steps gives the same manifolds,
+// in the same order, with the same points bit for bit, as Bullet's; its
+// children meet the track objects and leave them (child algorithms made
+// and freed) many times.
+TEST(FaceContact, TheLeanCompoundAlgorithmIsBulletsBitForBit) {
+  struct Scene {
+    btDefaultCollisionConfiguration config;
+    derail::CollisionCull cull;
+    btCollisionDispatcher dispatcher{&config};
+    btDbvtBroadphase broadphase;
+    btCollisionWorld world{&dispatcher, &broadphase, &config};
+    btCylinderShape tread{btVector3(0.43, 0.0625, 0.43)}, flange{btVector3(0.458, 0.0125, 0.458)},
+        axle{btVector3(0.09, 0.75, 0.09)};
+    btCompoundShape wheelset;
+    btBoxShape sleeper{btVector3(0.13, 1.3, 0.1)}, clamp{btVector3(0.05, 0.04, 0.04)};
+    btConvexHullShape head;
+    std::vector<btCollisionObject> track = std::vector<btCollisionObject>(5);
+    btCollisionObject body;
+    explicit Scene(bool lean) {
+      cull.install(dispatcher, false, lean);
+      for (btConvexInternalShape* shape : {static_cast<btConvexInternalShape*>(&tread), static_cast<btConvexInternalShape*>(&flange),
+                                           static_cast<btConvexInternalShape*>(&axle), static_cast<btConvexInternalShape*>(&sleeper),
+                                           static_cast<btConvexInternalShape*>(&clamp)})
+        shape->setMargin(kMargin);
+      auto child = [&](btCollisionShape* shape, double y) {
+        btTransform t;
+        t.setIdentity();
+        t.setOrigin(btVector3(0, y, 0));
+        wheelset.addChildShape(t, shape);
+      };
+      for (double side : {1.0, -1.0}) {
+        child(&tread, side * 0.78);
+        child(&flange, side * 0.71);
+      }
+      child(&axle, 0);
+      for (double x : {-2.5, 2.5}) {
+        for (int i = 0; i <= 16; ++i) {
+          const double phi = M_PI * i / 16;
+          head.addPoint(btVector3(x, -0.036 * std::cos(phi), 0.013 * std::sin(phi)), false);
+        }
+        head.addPoint(btVector3(x, -0.036, -0.05), false);
+        head.addPoint(btVector3(x, 0.036, -0.05), false);
+      }
+      head.recalcLocalAabb();
+      head.setMargin(0.001);
+      const std::pair<btCollisionShape*, btVector3> placed[5] = {
+          {&sleeper, btVector3(-0.6, 0, -0.27)}, {&sleeper, btVector3(0, 0, -0.27)}, {&sleeper, btVector3(0.6, 0, -0.27)},
+          {&clamp, btVector3(0, 0.62, -0.13)}, {&head, btVector3(0, 0.75, 0)}};
+      for (int i = 0; i < 5; ++i) {
+        track[size_t(i)].setCollisionShape(placed[i].first);
+        track[size_t(i)].setWorldTransform(btTransform(btMatrix3x3::getIdentity(), placed[i].second));
+        world.addCollisionObject(&track[size_t(i)]);
+      }
+      body.setCollisionShape(&wheelset);
+      world.addCollisionObject(&body);
+    }
+  };
+  Scene plain(false), lean(true);
+  Rng rng{11};
+  Eigen::Vector3d at(-0.9, 0.0, 0.5);
+  double yaw = 0, roll = 0, pitch = 0;
+  int points = 0, changes = 0, previous = -1;
+  for (int step = 0; step < 4000; ++step) {
+    at += Eigen::Vector3d(rng(-0.004, 0.008), rng(-0.006, 0.006), rng(-0.006, 0.006));
+    if (at.x() > 0.9) at.x() = -0.9;
+    // Now and then dropped onto a sleeper, so that several children meet
+    // it in the same step (the order they are processed in then shows).
+    if (step % 100 == 0) at = Eigen::Vector3d(rng(-0.7, 0.7), rng(-0.1, 0.1), 0.27);
+    at.y() = std::clamp(at.y(), -0.2, 0.2);
+    at.z() = std::clamp(at.z(), 0.3, 0.55);
+    yaw = std::clamp(yaw + rng(-0.01, 0.01), -0.2, 0.2);
+    roll = std::clamp(roll + rng(-0.01, 0.01), -0.1, 0.1);
+    pitch += rng(0.0, 0.05);
+    const Eigen::Matrix3d r = rotation(yaw, roll, pitch);
+    btMatrix3x3 basis;
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) basis[i][k] = r(i, k);
+    for (Scene* scene : {&plain, &lean}) {
+      scene->body.setWorldTransform(btTransform(basis, bt(at)));
+      scene->world.performDiscreteCollisionDetection();
+    }
+    ASSERT_EQ(plain.dispatcher.getNumManifolds(), lean.dispatcher.getNumManifolds()) << "step " << step;
+    changes += plain.dispatcher.getNumManifolds() != previous;
+    previous = plain.dispatcher.getNumManifolds();
+    for (int m = 0; m < plain.dispatcher.getNumManifolds(); ++m) {
+      const btPersistentManifold* p = plain.dispatcher.getManifoldByIndexInternal(m);
+      const btPersistentManifold* c = lean.dispatcher.getManifoldByIndexInternal(m);
+      ASSERT_EQ(p->getBody1() == &plain.body, c->getBody1() == &lean.body) << "step " << step;
+      ASSERT_EQ(p->getNumContacts(), c->getNumContacts()) << "step " << step;
+      points += p->getNumContacts();
+      for (int k = 0; k < p->getNumContacts(); ++k) {
+        EXPECT_EQ(p->getContactPoint(k).getDistance(), c->getContactPoint(k).getDistance()) << "step " << step;
+        EXPECT_EQ(p->getContactPoint(k).m_positionWorldOnB, c->getContactPoint(k).m_positionWorldOnB);
+        EXPECT_EQ(p->getContactPoint(k).m_index1, c->getContactPoint(k).m_index1);
+      }
+    }
+  }
+  EXPECT_GT(points, 2000);   // its children met the track often
+  EXPECT_GT(changes, 100);   // and child algorithms came and went
 }
 
 }  // namespace
