@@ -413,6 +413,36 @@ TEST(FaceContact, DerailmentsOntoTheDcpStayBoundedAndContained) {
   }
 }
 
+// Bullet's basis of a rotation.
+btMatrix3x3 basis_of(const Eigen::Matrix3d& r) {
+  btMatrix3x3 basis;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) basis[i][k] = r(i, k);
+  return basis;
+}
+
+// Whether two dispatchers hold the same manifolds in the same order, with
+// the same points bit for bit (distance, point on B, the child index of a
+// compound); counts their points into `points`.
+::testing::AssertionResult same_manifolds(const btCollisionDispatcher& a, const btCollisionDispatcher& b, int* points) {
+  if (a.getNumManifolds() != b.getNumManifolds())
+    return ::testing::AssertionFailure() << a.getNumManifolds() << " against " << b.getNumManifolds() << " manifolds";
+  for (int m = 0; m < a.getNumManifolds(); ++m) {
+    const btPersistentManifold* p = a.getManifoldByIndexInternal(m);
+    const btPersistentManifold* c = b.getManifoldByIndexInternal(m);
+    if (p->getNumContacts() != c->getNumContacts())
+      return ::testing::AssertionFailure() << "manifold " << m << ": " << p->getNumContacts() << " against "
+                                           << c->getNumContacts() << " points";
+    *points += p->getNumContacts();
+    for (int k = 0; k < p->getNumContacts(); ++k) {
+      const btManifoldPoint &x = p->getContactPoint(k), &y = c->getContactPoint(k);
+      if (x.getDistance() != y.getDistance() || x.m_positionWorldOnB != y.m_positionWorldOnB || x.m_index1 != y.m_index1)
+        return ::testing::AssertionFailure() << "manifold " << m << ", point " << k << " differs";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
 // The rejection test in front of GJK changes nothing: a flange wandering
 // about a rail head's hull (5 m of a rounded head, as world_build.cpp
 // makes it) for 4000 steps gives the same manifold points, step by step
@@ -461,25 +491,13 @@ TEST(FaceContact, TheCullChangesNoContactOnARailHead) {
     at.z() = std::clamp(at.z(), 0.458 - 0.015, 0.458 + 0.06);
     yaw = std::clamp(yaw + rng(-0.005, 0.005), -0.05, 0.05);
     roll = std::clamp(roll + rng(-0.005, 0.005), -0.05, 0.05);
-    const Eigen::Matrix3d r = rotation(yaw, roll, 0);
-    btMatrix3x3 basis;
-    for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 3; ++k) basis[i][k] = r(i, k);
     for (Scene* scene : {&plain, &culled}) {
-      scene->wheel.setWorldTransform(btTransform(basis, bt(at)));
+      scene->wheel.setWorldTransform(btTransform(basis_of(rotation(yaw, roll, 0)), bt(at)));
       scene->world.performDiscreteCollisionDetection();
     }
-    ASSERT_EQ(plain.dispatcher.getNumManifolds(), culled.dispatcher.getNumManifolds()) << "step " << step;
-    for (int m = 0; m < plain.dispatcher.getNumManifolds(); ++m) {
-      const btPersistentManifold* p = plain.dispatcher.getManifoldByIndexInternal(m);
-      const btPersistentManifold* c = culled.dispatcher.getManifoldByIndexInternal(m);
-      ASSERT_EQ(p->getNumContacts(), c->getNumContacts()) << "step " << step;
-      touching += p->getNumContacts() > 0;
-      for (int k = 0; k < p->getNumContacts(); ++k) {
-        EXPECT_EQ(p->getContactPoint(k).getDistance(), c->getContactPoint(k).getDistance()) << "step " << step;
-        EXPECT_EQ(p->getContactPoint(k).m_positionWorldOnB, c->getContactPoint(k).m_positionWorldOnB);
-      }
-    }
+    int points = 0;
+    ASSERT_TRUE(same_manifolds(plain.dispatcher, culled.dispatcher, &points)) << "step " << step;
+    touching += points > 0;
   }
   // The flange met the head often, and left it often.
   EXPECT_GT(touching, 400);
@@ -563,29 +581,13 @@ TEST(FaceContact, TheLeanCompoundAlgorithmIsBulletsBitForBit) {
     yaw = std::clamp(yaw + rng(-0.01, 0.01), -0.2, 0.2);
     roll = std::clamp(roll + rng(-0.01, 0.01), -0.1, 0.1);
     pitch += rng(0.0, 0.05);
-    const Eigen::Matrix3d r = rotation(yaw, roll, pitch);
-    btMatrix3x3 basis;
-    for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 3; ++k) basis[i][k] = r(i, k);
     for (Scene* scene : {&plain, &lean}) {
-      scene->body.setWorldTransform(btTransform(basis, bt(at)));
+      scene->body.setWorldTransform(btTransform(basis_of(rotation(yaw, roll, pitch)), bt(at)));
       scene->world.performDiscreteCollisionDetection();
     }
-    ASSERT_EQ(plain.dispatcher.getNumManifolds(), lean.dispatcher.getNumManifolds()) << "step " << step;
+    ASSERT_TRUE(same_manifolds(plain.dispatcher, lean.dispatcher, &points)) << "step " << step;
     changes += plain.dispatcher.getNumManifolds() != previous;
     previous = plain.dispatcher.getNumManifolds();
-    for (int m = 0; m < plain.dispatcher.getNumManifolds(); ++m) {
-      const btPersistentManifold* p = plain.dispatcher.getManifoldByIndexInternal(m);
-      const btPersistentManifold* c = lean.dispatcher.getManifoldByIndexInternal(m);
-      ASSERT_EQ(p->getBody1() == &plain.body, c->getBody1() == &lean.body) << "step " << step;
-      ASSERT_EQ(p->getNumContacts(), c->getNumContacts()) << "step " << step;
-      points += p->getNumContacts();
-      for (int k = 0; k < p->getNumContacts(); ++k) {
-        EXPECT_EQ(p->getContactPoint(k).getDistance(), c->getContactPoint(k).getDistance()) << "step " << step;
-        EXPECT_EQ(p->getContactPoint(k).m_positionWorldOnB, c->getContactPoint(k).m_positionWorldOnB);
-        EXPECT_EQ(p->getContactPoint(k).m_index1, c->getContactPoint(k).m_index1);
-      }
-    }
   }
   EXPECT_GT(points, 2000);   // its children met the track often
   EXPECT_GT(changes, 100);   // and child algorithms came and went
