@@ -3,10 +3,11 @@
 # derailer, MuJoCo 2.2.2 defaults), alternated round by round on one pinned
 # CPU, so that both see the same machine state. Prints every raw real-time
 # factor, the medians, and derail's medians as multiples of the peer's.
-#   usage: bench/vs-peer.sh [CPU] [ROUNDS] [CONTACT]
+#   usage: bench/vs-peer.sh [CPU] [ROUNDS] [CONTACT] [NARROW]
 #     CPU      core to pin to (default 1)
 #     ROUNDS   alternations (default 5)
 #     CONTACT  derail's contact.method: scan or table (default: the scenarios')
+#     NARROW   derail's simulation.narrow_phase: gjk or closed_form (default: the scenarios')
 # Needs a Release build (scripts/build.sh) and Debian's libmujoco-dev; the
 # peer's sources are found in $PEER_DIR (default ../shared/peers/mujoco).
 set -euo pipefail
@@ -14,6 +15,7 @@ cd "$(dirname "$0")/.."
 CPU=${1:-1}
 ROUNDS=${2:-5}
 CONTACT=${3:-}
+NARROW=${4:-}
 PEER_DIR=${PEER_DIR:-$(realpath ../shared/peers/mujoco 2>/dev/null || true)}
 BENCH=build/bench/derail_bench
 [ -x "$BENCH" ] || { echo "vs-peer: $BENCH missing: run scripts/build.sh" >&2; exit 1; }
@@ -23,6 +25,7 @@ peer_build=$(mktemp -d)
 trap 'rm -rf "$peer_build"' EXIT
 contact_arg=()
 [ -n "$CONTACT" ] && contact_arg=(--contact "$CONTACT")
+[ -n "$NARROW" ] && contact_arg+=(--set "simulation.narrow_phase=$NARROW")
 
 # name, scenario, simulated duration (the freight train's track ends at 3 s)
 cases=("straight scenarios/wagon-52kmh-straight.yaml 5s"
@@ -43,7 +46,7 @@ for r in $(seq "$ROUNDS"); do
 done
 median() { tr ' ' '\n' | grep -v '^$' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 peer=$(echo "${rtf[peer]}" | median)
-echo "median real-time factors (CPU $CPU, $ROUNDS rounds, contact ${CONTACT:-as in the scenarios}):"
+echo "median real-time factors (CPU $CPU, $ROUNDS rounds, contact ${CONTACT:-as in the scenarios}, narrow phase ${NARROW:-as in the scenarios}):"
 echo "  peer     ${peer}x   (raw: ${rtf[peer]})"
 for name in straight dcp1 freight; do
   m=$(echo "${rtf[$name]}" | median)
