@@ -307,8 +307,8 @@ std::array<float, 3> colour_of(const std::string& category);
 // Skipped, because they compute nothing any later part reads: the kinematic
 // state (no body is kinematic), predictive contacts (no body has a CCD
 // motion threshold) and the activation update (every body has
-// DISABLE_DEACTIVATION), and the motion states (no body has one). So a step
-// is Bullet's own, bit for bit, with 4 000 fewer instructions.
+// DISABLE_DEACTIVATION), the motion states (no body has one) and a damping
+// of zero. So a step is Bullet's own, bit for bit.
 class DerailDynamicsWorld : public btDiscreteDynamicsWorld {
  public:
   using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
@@ -346,6 +346,17 @@ class DerailDynamicsWorld : public btDiscreteDynamicsWorld {
   }
 
  protected:
+  // Bullet's, less the damping: every body here has none (nor Bullet's
+  // additional damping, which derail never sets), and Bullet's factor
+  // pow(1 - 0, dt) is exactly 1 (two pow calls a body and step).
+  void predictUnconstraintMotion(btScalar time_step) override {
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+      btRigidBody* body = m_nonStaticRigidBodies[i];
+      if (body->isStaticOrKinematicObject()) continue;
+      if (body->getLinearDamping() != 0 || body->getAngularDamping() != 0) body->applyDamping(time_step);
+      body->predictIntegratedTransform(time_step, body->getInterpolationWorldTransform());
+    }
+  }
   void saveKinematicState(btScalar) override {}
   void createPredictiveContacts(btScalar) override {}
   void updateActivationState(btScalar) override {}
@@ -536,6 +547,10 @@ struct World::Impl {
   void absorb_handover_overlaps();
   // Deflection of seat i in the frame's coordinates, and its rate.
   std::pair<Vec3, Vec3> seat_deflection(const Seat& seat) const;
+  // The same, with the frame's rotation and the seat's and the axle box's
+  // offsets (frame_local and the axle's y, in world axes) already known.
+  std::pair<Vec3, Vec3> seat_deflection(const Seat& seat, const Mat3& rf, const Vec3& seat_offset,
+                                        const Vec3& box_offset) const;
   // Registers a dynamic body in the scene with its parts.
   void describe_body(int body, const std::string& category, const std::string& mesh,
                      std::vector<ScenePart> parts, std::array<float, 3> colour);

@@ -81,12 +81,16 @@ void World::Impl::apply_wheel_rail() {
 }
 
 std::pair<Vec3, Vec3> World::Impl::seat_deflection(const Seat& seat) const {
-  const BodyState& f = states[size_t(seat.frame)];
-  const BodyState& w = states[size_t(seat.wheelset)];
-  const Mat3 rf = rotation_of(f);
+  const Mat3 rf = rotation_of(states[size_t(seat.frame)]);
   // The axle box lies on the axle, so the wheel's spin does not move it.
-  const PointMotion seat_pt = point_on(f, rf * seat.frame_local);
-  const PointMotion box_pt = point_on(w, rotation_of(w).col(1) * seat.axle_y);
+  return seat_deflection(seat, rf, rf * seat.frame_local,
+                         rotation_of(states[size_t(seat.wheelset)]).col(1) * seat.axle_y);
+}
+
+std::pair<Vec3, Vec3> World::Impl::seat_deflection(const Seat& seat, const Mat3& rf, const Vec3& seat_offset,
+                                                   const Vec3& box_offset) const {
+  const PointMotion seat_pt = point_on(states[size_t(seat.frame)], seat_offset);
+  const PointMotion box_pt = point_on(states[size_t(seat.wheelset)], box_offset);
   return {rf.transpose() * (box_pt.position - seat_pt.position),
           rf.transpose() * (box_pt.velocity - seat_pt.velocity)};
 }
@@ -99,7 +103,7 @@ void World::Impl::apply_suspension() {
     const Mat3 rf = rotation_of(f);
     const Vec3 box_offset = rotation_of(states[size_t(seat.wheelset)]).col(1) * seat.axle_y;
     const Vec3 seat_offset = rf * seat.frame_local;
-    const auto [d, dv] = seat_deflection(seat);
+    const auto [d, dv] = seat_deflection(seat, rf, seat_offset, box_offset);
 
     // Frame coordinates: the nest is compressed when the box rises towards
     // the seat; a seat that has lifted off carries nothing.
