@@ -278,10 +278,10 @@ struct CulledCreateFunc : public btCollisionAlgorithmCreateFunc {
 // and box twice, and walked the compound's AABB tree with a node stack. Here
 // the tree's leaves are listed once in the order its walk visits them (a
 // leaf's box meeting the query's implies its parents' do: they contain it),
-// and each transform and box is computed once. A wheelset's five children
-// against a dozen track objects: 70 000 instructions a step of a derailed
-// wagon's. Any case it does not repeat (no tree, a closest-point query, a
-// child pair callback) goes to Bullet's own.
+// and each transform and box is computed once: 4 % of a derailed wagon's
+// instructions (70 compound pairs a step, a wheelset's five children each).
+// Any case it does not repeat (no tree, a closest-point query, a child pair
+// callback) goes to Bullet's own.
 class LeanCompoundAlgorithm : public btCompoundCollisionAlgorithm {
  public:
   using btCompoundCollisionAlgorithm::btCompoundCollisionAlgorithm;

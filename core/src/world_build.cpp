@@ -689,8 +689,8 @@ void World::Impl::build_vehicle() {
       }
       const Vec3 frame_cg(bl.x, 0, bl.spec->frame.cg_height);
       const Vec3 pivot(bl.x, 0, b.link.pivot_height);
-      auto joint = std::make_unique<PivotJoint>(*rigid[size_t(body)], *rigid[size_t(frame)],
-                                                             to_bt(pivot - cg), to_bt(pivot - frame_cg));
+      auto joint = std::make_unique<PivotJoint>(*rigid[size_t(body)], *rigid[size_t(frame)], to_bt(pivot - cg),
+                                                to_bt(pivot - frame_cg));
       dynamics->addConstraint(joint.get(), true);
       joints.push_back(std::move(joint));
       pivots.push_back({body, frame, b.link.pivot_yaw_damping});

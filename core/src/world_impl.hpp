@@ -300,15 +300,14 @@ inline double stop_energy(double x, double clearance, double stiffness) {
 // Colours for drawing, linear RGB, by category ("slab", "frame", ...).
 std::array<float, 3> colour_of(const std::string& category);
 
-// Bullet's world, whose collision detection the step runs itself before
-// the force elements (so that the impact law sees this step's contacts);
-// stepSimulation then does not detect again.
-// Bullet's world, stepped as derail steps it: once per call, no sub-steps.
-// Skipped, because they compute nothing any later part reads: the kinematic
-// state (no body is kinematic), predictive contacts (no body has a CCD
-// motion threshold) and the activation update (every body has
-// DISABLE_DEACTIVATION), the motion states (no body has one) and a damping
-// of zero. So a step is Bullet's own, bit for bit.
+// Bullet's world, stepped as derail steps it: once per call, no sub-steps,
+// its collision detection run by the step itself before the force elements
+// (so that the impact law sees this step's contacts), not again in
+// stepSimulation. Skipped, because they compute nothing any later part
+// reads: the kinematic state (no body is kinematic), predictive contacts
+// (no body has a CCD motion threshold), the activation update (every body
+// has DISABLE_DEACTIVATION), the motion states (no body has one) and a
+// damping of zero. So a step is Bullet's own, bit for bit.
 class DerailDynamicsWorld : public btDiscreteDynamicsWorld {
  public:
   using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
@@ -327,9 +326,8 @@ class DerailDynamicsWorld : public btDiscreteDynamicsWorld {
   // are updated in the world's own order, which shapes the broadphase tree.
   void updateAabbs() override {
     if (getForceUpdateAllAabbs()) return btDiscreteDynamicsWorld::updateAabbs();
-    moving_.assign(m_nonStaticRigidBodies.size() ? &m_nonStaticRigidBodies[0] : nullptr,
-                   m_nonStaticRigidBodies.size() ? &m_nonStaticRigidBodies[0] + m_nonStaticRigidBodies.size()
-                                                 : nullptr);
+    moving_.clear();
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) moving_.push_back(m_nonStaticRigidBodies[i]);
     std::sort(moving_.begin(), moving_.end(), [](const btRigidBody* a, const btRigidBody* b) {
       return a->getWorldArrayIndex() < b->getWorldArrayIndex();
     });
