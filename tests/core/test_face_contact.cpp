@@ -413,6 +413,20 @@ TEST(FaceContact, DerailmentsOntoTheDcpStayBoundedAndContained) {
   }
 }
 
+// A collision world of its own with derail's algorithms installed: a scene
+// for the bit-for-bit tests below to add shapes to. A scene's destructor
+// calls leave() while its objects still exist.
+struct CollisionScene {
+  btDefaultCollisionConfiguration config;
+  derail::CollisionCull cull;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btCollisionWorld world{&dispatcher, &broadphase, &config};
+  void leave() {
+    while (world.getNumCollisionObjects() > 0) world.removeCollisionObject(world.getCollisionObjectArray()[0]);
+  }
+};
+
 // Bullet's basis of a rotation.
 btMatrix3x3 basis_of(const Eigen::Matrix3d& r) {
   btMatrix3x3 basis;
@@ -450,12 +464,7 @@ btMatrix3x3 basis_of(const Eigen::Matrix3d& r) {
 // Bullet's own algorithm. Its hull test proves pairs apart by planes across
 // a few directions that GJK would have found apart.
 TEST(FaceContact, TheCullChangesNoContactOnARailHead) {
-  struct Scene {
-    btDefaultCollisionConfiguration config;
-    derail::CollisionCull cull;
-    btCollisionDispatcher dispatcher{&config};
-    btDbvtBroadphase broadphase;
-    btCollisionWorld world{&dispatcher, &broadphase, &config};
+  struct Scene : CollisionScene {
     btConvexHullShape head;
     btCylinderShape flange{btVector3(0.458, 0.0125, 0.458)};
     btCollisionObject rail, wheel;
@@ -479,6 +488,7 @@ TEST(FaceContact, TheCullChangesNoContactOnARailHead) {
       world.addCollisionObject(&rail);
       world.addCollisionObject(&wheel);
     }
+    ~Scene() { leave(); }
   };
   Scene plain(false), culled(true);
   Rng rng{7};
@@ -513,12 +523,7 @@ TEST(FaceContact, TheCullChangesNoContactOnARailHead) {
 // children meet the track objects and leave them (child algorithms made
 // and freed) many times.
 TEST(FaceContact, TheLeanCompoundAlgorithmIsBulletsBitForBit) {
-  struct Scene {
-    btDefaultCollisionConfiguration config;
-    derail::CollisionCull cull;
-    btCollisionDispatcher dispatcher{&config};
-    btDbvtBroadphase broadphase;
-    btCollisionWorld world{&dispatcher, &broadphase, &config};
+  struct Scene : CollisionScene {
     btCylinderShape tread{btVector3(0.43, 0.0625, 0.43)}, flange{btVector3(0.458, 0.0125, 0.458)},
         axle{btVector3(0.09, 0.75, 0.09)};
     btCompoundShape wheelset;
@@ -564,6 +569,7 @@ TEST(FaceContact, TheLeanCompoundAlgorithmIsBulletsBitForBit) {
       body.setCollisionShape(&wheelset);
       world.addCollisionObject(&body);
     }
+    ~Scene() { leave(); }
   };
   Scene plain(false), lean(true);
   Rng rng{11};
