@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <vector>
 
 #include "derail/cylinder_contact.hpp"
+#include "seam_filter.hpp"
 
 #include <BulletCollision/BroadphaseCollision/btBroadphaseProxy.h>
 #include <BulletCollision/CollisionDispatch/btCollisionConfiguration.h>
@@ -161,37 +163,91 @@ bool hull_apart(const btCollisionObjectWrapper* cyl, const btCollisionObjectWrap
   return false;
 }
 
-// The contact of a cylinder on a box's face or edge in closed form
-// (cylinder_box_contact), given to the pair's manifold as GJK's would
-// be: the point within Bullet's distance threshold is added, then the
-// manifold's points refreshed. False when GJK must decide.
+// A convex hull that is a prism along its x, as world_build.cpp makes a
+// rail head (the same points at both ends): the convex polygon of its
+// points across x, counter-clockwise in (y, z), and its half length.
+struct Prism {
+  std::vector<Eigen::Vector2d> polygon;
+  double half_length = 0;
+};
+
+std::optional<Prism> prism_of(const btConvexHullShape& hull) {
+  const int n = hull.getNumPoints();
+  if (n < 6) return std::nullopt;
+  const double half_length = std::abs(double(hull.getScaledPoint(0).x()));
+  std::vector<Eigen::Vector2d> ends[2];
+  for (int i = 0; i < n; ++i) {
+    const btVector3 p = hull.getScaledPoint(i);
+    if (double(p.x()) != -half_length && double(p.x()) != half_length) return std::nullopt;
+    ends[p.x() > 0 ? 1 : 0].push_back({p.y(), p.z()});
+  }
+  auto before = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  };
+  for (auto& end : ends) std::sort(end.begin(), end.end(), before);
+  if (!(half_length > 0) || ends[0] != ends[1]) return std::nullopt;
+  // Andrew's monotone chain: the lower chain, then the upper, strict turns.
+  const std::vector<Eigen::Vector2d>& pts = ends[0];
+  auto turn = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  Prism prism;
+  prism.half_length = half_length;
+  std::vector<Eigen::Vector2d>& h = prism.polygon;
+  for (int pass = 0; pass < 2; ++pass) {
+    const std::size_t floor = h.size();
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const Eigen::Vector2d& p = pass == 0 ? pts[k] : pts[pts.size() - 1 - k];
+      while (h.size() >= floor + 2 && turn(h[h.size() - 2], h.back(), p) <= 0) h.pop_back();
+      h.push_back(p);
+    }
+    h.pop_back();  // the chain's last point starts the other chain
+  }
+  if (h.size() < 3) return std::nullopt;
+  return prism;
+}
+
+// The contact of a cylinder on a box, or on a rail head's prism, in closed
+// form (cylinder_box_contact, cylinder_prism_contact), given to the pair's
+// manifold as GJK's would be: the point within Bullet's distance threshold
+// is added, then the manifold's points refreshed. False when GJK must
+// decide.
 bool add_closed_form_contact(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b, bool a_is_cylinder,
-                      btPersistentManifold* manifold, btManifoldResult* result) {
+                             const Prism* prism, btPersistentManifold* manifold, btManifoldResult* result) {
   const btCollisionObjectWrapper* cyl = a_is_cylinder ? a : b;
-  const btCollisionObjectWrapper* box = a_is_cylinder ? b : a;
-  if (box->getCollisionShape()->getShapeType() != BOX_SHAPE_PROXYTYPE) return false;
+  const btCollisionObjectWrapper* other = a_is_cylinder ? b : a;
+  const int type = other->getCollisionShape()->getShapeType();
+  if (type != BOX_SHAPE_PROXYTYPE && !(type == CONVEX_HULL_SHAPE_PROXYTYPE && prism)) return false;
   const auto* cs = static_cast<const btCylinderShape*>(cyl->getCollisionShape());
-  const auto* bs = static_cast<const btBoxShape*>(box->getCollisionShape());
+  const double other_margin = other->getCollisionShape()->getMargin();
   const int up = cs->getUpAxis();
   const btVector3& core = cs->getHalfExtentsWithoutMargin();
-  const btTransform rel = box->getWorldTransform().inverseTimes(cyl->getWorldTransform());
+  const btTransform rel = other->getWorldTransform().inverseTimes(cyl->getWorldTransform());
   const btVector3 axis = rel.getBasis().getColumn(up);
-  const btVector3& box_core = bs->getHalfExtentsWithoutMargin();
-  const std::optional<CylinderBoxContact> c = cylinder_box_contact(
-      Eigen::Vector3d(box_core.x(), box_core.y(), box_core.z()), bs->getMargin(),
-      Eigen::Vector3d(rel.getOrigin().x(), rel.getOrigin().y(), rel.getOrigin().z()),
-      Eigen::Vector3d(axis.x(), axis.y(), axis.z()), core[(up + 1) % 3], core[up], cs->getMargin());
+  const Eigen::Vector3d centre(rel.getOrigin().x(), rel.getOrigin().y(), rel.getOrigin().z());
+  const Eigen::Vector3d axis_e(axis.x(), axis.y(), axis.z());
+  std::optional<CylinderBoxContact> c;
+  if (type == BOX_SHAPE_PROXYTYPE) {
+    const btVector3& box_core = static_cast<const btBoxShape*>(other->getCollisionShape())->getHalfExtentsWithoutMargin();
+    c = cylinder_box_contact(Eigen::Vector3d(box_core.x(), box_core.y(), box_core.z()), other_margin, centre, axis_e,
+                             core[(up + 1) % 3], core[up], cs->getMargin());
+  } else {
+    c = cylinder_prism_contact(prism->polygon, prism->half_length, ends_joined(*other->getCollisionObject()),
+                               other_margin, centre, axis_e, core[(up + 1) % 3], core[up], cs->getMargin());
+  }
   if (!c) return false;
-  const btTransform& to_world = box->getWorldTransform();
-  const btVector3 n = to_world.getBasis() * btVector3(c->normal.x(), c->normal.y(), c->normal.z());
-  const btVector3 on_box = to_world * btVector3(c->on_box.x(), c->on_box.y(), c->on_box.z());
-  // Bullet's convention: the normal on B points towards A, the point is B's.
-  const btVector3 normal_on_b = a_is_cylinder ? n : -n;
-  const btVector3 point_on_b = a_is_cylinder ? on_box : on_box + n * c->distance;
   result->setPersistentManifold(manifold);
-  const double threshold = cs->getMargin() + bs->getMargin() + manifold->getContactBreakingThreshold() +
+  const double threshold = cs->getMargin() + other_margin + manifold->getContactBreakingThreshold() +
                            result->m_closestPointDistanceThreshold;
-  if (c->distance < threshold) result->addContactPoint(normal_on_b, point_on_b, c->distance);
+  if (c->distance < threshold) {  // (a rail head's point beyond a joined end is +infinity away: the next piece's)
+    const btTransform& to_world = other->getWorldTransform();
+    const btVector3 n = to_world.getBasis() * btVector3(c->normal.x(), c->normal.y(), c->normal.z());
+    const btVector3 on_other = to_world * btVector3(c->on_box.x(), c->on_box.y(), c->on_box.z());
+    // Bullet's convention: the normal on B points towards A, the point is B's.
+    const btVector3 normal_on_b = a_is_cylinder ? n : -n;
+    const btVector3 point_on_b = a_is_cylinder ? on_other : on_other + n * c->distance;
+    result->addContactPoint(normal_on_b, point_on_b, c->distance);
+  }
   result->refreshContactPoints();
   return true;
 }
@@ -203,6 +259,7 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
   // so that the first contact too is found in closed form; Bullet's own
   // algorithm makes its manifold at its first GJK and owns it).
   btPersistentManifold* own_manifold_ = nullptr;
+  const Prism* prism_ = nullptr;  // closed_form: the rail head's prism, when the other shape is one
   ~CulledConvexAlgorithm() override {
     if (own_manifold_) m_dispatcher->releaseManifold(own_manifold_);
   }
@@ -235,9 +292,9 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
       }
       return;
     }
-    // A cylinder's contact on a box in closed form (narrow_phase:
-    // closed_form, whose algorithms make their manifold).
-    if (own_manifold_ && add_closed_form_contact(a, b, a_is_cylinder, own_manifold_, result)) return;
+    // A cylinder's contact on a box or a rail head in closed form
+    // (narrow_phase: closed_form, whose algorithms make their manifold).
+    if (own_manifold_ && add_closed_form_contact(a, b, a_is_cylinder, prism_, own_manifold_, result)) return;
     btConvexConvexAlgorithm::processCollision(a, b, info, result);
   }
 
@@ -257,6 +314,14 @@ struct CulledCreateFunc : public btCollisionAlgorithmCreateFunc {
   btConvexPenetrationDepthSolver* solver = nullptr;
   bool closed_form = false;
   int pool_element = 0;
+  // Each convex hull's prism (or none), found once; a map's nodes stay put.
+  std::map<const btCollisionShape*, std::optional<Prism>> prisms;
+  const Prism* prism_for(const btCollisionShape* shape) {
+    if (shape->getShapeType() != CONVEX_HULL_SHAPE_PROXYTYPE) return nullptr;
+    auto [at, added] = prisms.try_emplace(shape);
+    if (added) at->second = prism_of(*static_cast<const btConvexHullShape*>(shape));
+    return at->second ? &*at->second : nullptr;
+  }
   btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
                                                  const btCollisionObjectWrapper* a,
                                                  const btCollisionObjectWrapper* b) override {
@@ -267,6 +332,10 @@ struct CulledCreateFunc : public btCollisionAlgorithmCreateFunc {
       own = ci.m_dispatcher1->getNewManifold(a->getCollisionObject(), b->getCollisionObject());
     auto* algorithm = new (mem) CulledConvexAlgorithm(own ? own : ci.m_manifold, ci, a, b, solver, 0, 3);
     algorithm->own_manifold_ = own;
+    if (closed_form) {
+      const bool a_is_cylinder = a->getCollisionShape()->getShapeType() == CYLINDER_SHAPE_PROXYTYPE;
+      algorithm->prism_ = prism_for((a_is_cylinder ? b : a)->getCollisionShape());
+    }
     return algorithm;
   }
 };

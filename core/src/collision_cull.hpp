@@ -12,8 +12,8 @@
 // plane across the axis must come within the radius of the axis. A pair it
 // cannot prove apart goes to Bullet's own convex-convex algorithm, unchanged,
 // unless (simulation.narrow_phase: closed_form) it is a cylinder on a box
-// whose contact the closed form of derail/cylinder_contact.hpp proves
-// exact (docs/model.md "The narrow phase"). It also installs a compound
+// or on a rail head's prism whose contact the closed form of
+// derail/cylinder_contact.hpp proves exact (docs/model.md "The narrow phase"). It also installs a compound
 // algorithm that is Bullet's, step for step, without its repeated work.
 #pragma once
 
@@ -36,8 +36,9 @@ class CollisionCull {
 
   // Routes cylinder-box and cylinder-convex-hull pairs (both orders) of the
   // dispatcher through the test; with `closed_form`, a cylinder's contact
-  // on a box is then found in closed form where that is exact
-  // (cylinder_box_contact), GJK finding the rest, and each pair's manifold
+  // on a box or on a convex hull that is a prism (a rail head) is then
+  // found in closed form where that is exact (cylinder_box_contact,
+  // cylinder_prism_contact), GJK finding the rest, and each pair's manifold
   // is made with its algorithm. Compound-box and compound-hull pairs go
   // through Bullet's compound algorithm less its repeated bookkeeping, the
   // same bit for bit (`lean_compound`; false only to test that). Call

@@ -1,4 +1,4 @@
-// The cylinder-box contacts in closed form (derail/cylinder_contact.hpp).
+// The cylinder-box and cylinder-prism contacts in closed form (derail/cylinder_contact.hpp).
 #include "derail/cylinder_contact.hpp"
 
 #include <algorithm>
@@ -472,7 +472,202 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
   return c;
 }
 
+// --- a cylinder on a prism along x ---
+
+Eigen::Vector3d across_x(const Eigen::Vector2d& d) { return {0, d.x(), d.y()}; }
+Eigen::Vector2d seen_along_x(const Eigen::Vector3d& p) { return {p.y(), p.z()}; }
+
+// The cylinder core's point furthest along `towards` (an end disk's rim;
+// the +axis end on a tie).
+Eigen::Vector3d cylinder_support(const Eigen::Vector3d& towards, const Eigen::Vector3d& centre,
+                                 const Eigen::Vector3d& axis, double radius, double half_height) {
+  const double along = towards.dot(axis);
+  const Eigen::Vector3d radial = towards - along * axis;
+  const double norm = radial.norm();
+  Eigen::Vector3d p = centre + (along >= 0 ? half_height : -half_height) * axis;
+  if (norm > 1e-12) p += radius * radial / norm;
+  return p;
+}
+
+// The greatest of d.p over the polygon's vertices, and at which.
+double polygon_highest(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& d, int* at) {
+  double best = -INFINITY;
+  for (std::size_t i = 0; i < polygon.size(); ++i)
+    if (const double v = d.dot(polygon[i]); v > best) best = v, *at = int(i);
+  return best;
+}
+
+// The rim's point nearest the line: Newton's (rim_nearest_line), or where
+// Newton leaves the minimum (the rim seen along a head is a thin ellipse,
+// and near its tip the distance's curvature turns within one of the 16
+// start arcs) Newton kept within a bracket: the distance's slope g (as in
+// rim_line_stationary) changes sign about the nearest of 32 rim points,
+// and a step leaving the bracket, or uphill, is a bisection.
+std::optional<Eigen::Vector2d> rim_point_nearest_line(const RimAcrossLine& rim) {
+  if (std::optional<Eigen::Vector2d> cs = rim_nearest_line(rim)) return cs;
+  constexpr int kPoints = 32;
+  constexpr double kArc = 2 * M_PI / kPoints;
+  static const std::array<Eigen::Vector2d, kPoints> kRing = [] {
+    std::array<Eigen::Vector2d, kPoints> a;
+    for (int n = 0; n < kPoints; ++n) a[size_t(n)] = {std::cos(kArc * n), std::sin(kArc * n)};
+    return a;
+  }();
+  int nearest = 0;
+  double least = INFINITY;
+  for (int n = 0; n < kPoints; ++n)
+    if (const double f = rim.offset(kRing[size_t(n)]).squaredNorm(); f < least) least = f, nearest = n;
+  const Eigen::Vector3d &a0 = rim.a0, &pu = rim.pu, &pv = rim.pv;
+  const double a1 = a0.dot(pv), b1 = -a0.dot(pu), a2 = pu.dot(pv), b2 = 0.5 * (pv.squaredNorm() - pu.squaredNorm());
+  auto g = [&](double x) { return a1 * std::cos(x) + b1 * std::sin(x) + a2 * std::cos(2 * x) + b2 * std::sin(2 * x); };
+  auto dg = [&](double x) {
+    return -a1 * std::sin(x) + b1 * std::cos(x) - 2 * a2 * std::sin(2 * x) + 2 * b2 * std::cos(2 * x);
+  };
+  double lo = kArc * (nearest - 1), hi = kArc * (nearest + 1), x = kArc * nearest;
+  if (!(g(lo) <= 0 && g(hi) >= 0)) return std::nullopt;
+  for (int iteration = 0; iteration < 60; ++iteration) {
+    const double slope = g(x);
+    if (slope == 0) break;
+    (slope < 0 ? lo : hi) = x;
+    const double curve = dg(x);
+    double next = curve > 0 ? x - slope / curve : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const bool done = std::abs(next - x) < 1e-13;
+    x = next;
+    if (done) break;
+  }
+  return Eigen::Vector2d(std::cos(x), std::sin(x));
+}
+
 }  // namespace
+
+std::optional<CylinderBoxContact> cylinder_prism_contact(const std::vector<Eigen::Vector2d>& polygon,
+                                                         double half_length, std::array<bool, 2> joined,
+                                                         double prism_margin, const Eigen::Vector3d& centre,
+                                                         const Eigen::Vector3d& axis, double radius,
+                                                         double half_height, double cylinder_margin) {
+  using Feature = CylinderBoxContact::Feature;
+  const int n = int(polygon.size());
+  if (n < 3) return std::nullopt;
+  // The contact from the cylinder core's point `k` (within the prism's
+  // length), the cores' signed distance and the normal across x.
+  auto contact = [&](Feature feature, double core_distance, const Eigen::Vector2d& normal,
+                     const Eigen::Vector3d& k) -> std::optional<CylinderBoxContact> {
+    const int end = k.x() > 0 ? 1 : 0;
+    if (!(std::abs(k.x()) <= half_length) && !joined[size_t(end)]) return std::nullopt;
+    CylinderBoxContact c;
+    c.feature = feature;
+    c.distance = std::abs(k.x()) <= half_length ? core_distance - prism_margin - cylinder_margin : INFINITY;
+    c.normal = across_x(normal);
+    c.on_box = k + (prism_margin - core_distance) * c.normal;
+    return c;
+  };
+  const Eigen::Vector2d centre2 = seen_along_x(centre);
+
+  // The polygon's edges: the one whose plane holds the cylinder furthest
+  // beyond it (or least deep) is the only face that can be the contact.
+  int best = -1;
+  double beyond = -INFINITY;
+  Eigen::Vector2d best_normal = Eigen::Vector2d::Zero();
+  auto edge_normal = [&](int e) {
+    const Eigen::Vector2d t = polygon[size_t((e + 1) % n)] - polygon[size_t(e)];
+    return Eigen::Vector2d(t.y(), -t.x()).normalized();  // outward: the polygon runs counter-clockwise
+  };
+  for (int e = 0; e < n; ++e) {
+    const Eigen::Vector2d u = edge_normal(e);
+    const double s = cylinder_lowest(across_x(u), centre, axis, radius, half_height) - u.dot(polygon[size_t(e)]);
+    if (s > beyond) beyond = s, best = e, best_normal = u;
+  }
+  {
+    // Apart: the cylinder's point furthest towards the face, over the
+    // edge. Pressed in: that point is nearer this edge's line than any
+    // other's and than the prism's free end (the way out of a convex
+    // polygon from a point inside is to its nearest edge line).
+    const Eigen::Vector2d& p = polygon[size_t(best)];
+    const Eigen::Vector2d t = polygon[size_t((best + 1) % n)] - p;
+    const Eigen::Vector3d k = cylinder_support(-across_x(best_normal), centre, axis, radius, half_height);
+    const Eigen::Vector2d k2 = seen_along_x(k);
+    const double s = best_normal.dot(k2 - p);
+    bool taken;
+    if (s >= 0) {
+      const double along = (k2 - p).dot(t) / t.squaredNorm();
+      taken = along >= 0 && along <= 1;
+    } else {
+      taken = joined[k.x() > 0 ? 1 : 0] || half_length - std::abs(k.x()) >= -s;
+      for (int e = 0; e < n && taken; ++e)
+        if (e != best && edge_normal(e).dot(polygon[size_t(e)] - k2) < -s) taken = false;
+    }
+    if (taken)
+      if (auto c = contact(Feature::face, s, best_normal, k)) return c;
+  }
+
+  // The cylinder's side against the vertex furthest across it: the side's
+  // normal across x is x crossed with the axis. Apart, the side's line
+  // meets the vertex's foot within the cylinder's length; pressed in, the
+  // vertex's line lies inside the core as deep from its ends as from the
+  // side.
+  int side_vertex = -1;
+  double side_beyond = -INFINITY;
+  const Eigen::Vector2d axis2 = seen_along_x(axis);
+  const double axis2_length = axis2.norm();
+  if (axis2_length > 1e-9) {
+    for (double sign : {1.0, -1.0}) {
+      const Eigen::Vector2d u = sign * Eigen::Vector2d(-axis2.y(), axis2.x()) / axis2_length;
+      int j = 0;
+      const double top = polygon_highest(polygon, u, &j);
+      const double t = (polygon[size_t(j)] - centre2).dot(axis2) / (axis2_length * axis2_length);
+      const Eigen::Vector3d k = centre - radius * across_x(u) + t * axis;
+      const double s = u.dot(seen_along_x(k)) - top;
+      if (s > side_beyond) side_beyond = s, side_vertex = j;
+      if (!(std::abs(t) <= half_height)) continue;
+      if (s >= 0 || (-s <= radius && half_height - std::abs(t) >= -s))
+        if (auto c = contact(Feature::edge, s, u, k)) return c;
+    }
+  }
+
+  // Apart: a rim's point nearest the line of a vertex, certified when the
+  // planes across the direction that joins them hold the cores as far
+  // apart as the points are. First the vertices of the best face and the
+  // side's; where one is not certified, the vertex furthest along its
+  // direction is tried next (the closest pair's vertex is the polygon's
+  // furthest along the pair's direction); each with the rim of the end
+  // towards it first.
+  if (std::max(beyond, side_beyond) <= 0) return std::nullopt;  // no plane found between the cores
+  const auto uv = across_axis(axis);
+  std::array<int, 6> queue{};
+  int queued = 0;
+  auto enqueue = [&](int j) {
+    if (j >= 0 && queued < int(queue.size()) && std::find(queue.begin(), queue.begin() + queued, j) == queue.begin() + queued)
+      queue[size_t(queued++)] = j;
+  };
+  enqueue(best);
+  enqueue((best + 1) % n);
+  enqueue(side_vertex);
+  for (int q = 0; q < queued; ++q) {
+    const int j = queue[size_t(q)];
+    const Eigen::Vector2d& p = polygon[size_t(j)];
+    const Edge line{0, 1, 2, Eigen::Vector3d::Zero(), across_x(p)};
+    const double towards = (across_x(p) - centre).dot(axis) >= 0 ? 1.0 : -1.0;
+    for (double end : {towards, -towards}) {
+      const Eigen::Vector3d rim_centre = centre + end * half_height * axis;
+      const std::optional<Eigen::Vector2d> cs = rim_point_nearest_line(rim_across_line(line, rim_centre, radius, uv));
+      if (!cs) continue;
+      const Eigen::Vector3d k = rim_centre + radius * (cs->x() * uv[0] + cs->y() * uv[1]);
+      const Eigen::Vector2d w = seen_along_x(k) - p;
+      const double gap = w.norm();
+      if (!(gap > 1e-9)) continue;
+      const Eigen::Vector2d u = w / gap;
+      int top = 0;
+      const double lower = cylinder_lowest(across_x(u), centre, axis, radius, half_height) -
+                           polygon_highest(polygon, u, &top);
+      if (gap - lower <= kCertified) {
+        if (auto c = contact(Feature::rim_on_edge, gap, u, k)) return c;
+        return std::nullopt;  // the closest pair, beyond the prism's length
+      }
+      if (end == towards) enqueue(top);
+    }
+  }
+  return std::nullopt;
+}
 
 std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& box_core, double box_margin,
                                                        const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,

@@ -85,6 +85,10 @@ void mark_joined_ends(btCollisionObject& piece, bool low_x_end, bool high_x_end)
   piece.setUserIndex3(joined_ends(&piece) | (low_x_end ? kLowEnd : 0) | (high_x_end ? kHighEnd : 0));
 }
 
+std::array<bool, 2> ends_joined(const btCollisionObject& piece) {
+  return {(joined_ends(&piece) & kLowEnd) != 0, (joined_ends(&piece) & kHighEnd) != 0};
+}
+
 void SeamlessDispatcher::dispatchAllCollisionPairs(btOverlappingPairCache* pairs, const btDispatcherInfo& info,
                                                    btDispatcher* dispatcher) {
   btCollisionDispatcher::dispatchAllCollisionPairs(pairs, info, dispatcher);

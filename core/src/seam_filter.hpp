@@ -13,6 +13,7 @@
 // skip_idle_compound_pair in seam_filter.cpp).
 #pragma once
 
+#include <array>
 #include <functional>
 
 #include <BulletCollision/BroadphaseCollision/btCollisionAlgorithm.h>
@@ -25,6 +26,8 @@ namespace derail {
 // Marks ends of a piece (along its local x) that continue into the next piece of its run (adds
 // to those marked before).
 void mark_joined_ends(btCollisionObject& piece, bool low_x_end, bool high_x_end);
+// Whether a piece's low-x and high-x ends continue into the next piece.
+std::array<bool, 2> ends_joined(const btCollisionObject& piece);
 
 class SeamlessDispatcher : public btCollisionDispatcher {
  public:

@@ -22,14 +22,11 @@
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
-#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
-#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
-#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
-#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
 
 #include "../../core/src/collision_cull.hpp"
 #include "derail/cylinder_contact.hpp"
 #include "derail/world.hpp"
+#include "test_bullet_gjk.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -39,7 +36,6 @@ constexpr double kMargin = 0.002;  // the world's (world_build.cpp)
 using Rng = derail::test::Uniform;
 
 btVector3 bt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-Eigen::Vector3d eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
 
 struct Pose {
   Eigen::Matrix3d rotation;
@@ -61,22 +57,7 @@ bool bullet_contact(const Case& c, double* distance, Eigen::Vector3d* normal) {
   cylinder.setMargin(kMargin);
   btBoxShape box(bt(c.box_half));
   box.setMargin(kMargin);
-  btVoronoiSimplexSolver simplex;
-  btGjkEpaPenetrationDepthSolver epa;
-  btGjkPairDetector gjk(&cylinder, &box, &simplex, &epa);
-  btDiscreteCollisionDetectorInterface::ClosestPointInput input;
-  btMatrix3x3 basis;
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) basis[r][k] = c.cylinder.rotation(r, k);
-  input.m_transformA = btTransform(basis, bt(c.cylinder.origin));
-  input.m_transformB.setIdentity();
-  input.m_maximumDistanceSquared = 1e6;
-  btPointCollector out;
-  gjk.getClosestPoints(input, out, nullptr);
-  if (!out.m_hasResult) return false;
-  *distance = out.m_distance;
-  *normal = eig(out.m_normalOnBInWorld);
-  return true;
+  return derail::test::bullet_signed_distance(cylinder, c.cylinder.rotation, c.cylinder.origin, box, distance, normal);
 }
 
 std::optional<derail::CylinderBoxContact> closed_form(const Case& c) {

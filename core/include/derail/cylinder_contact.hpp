@@ -1,11 +1,13 @@
-// A wheelset's cylinder on a box in closed form: the contacts
+// A wheelset's cylinder on a box or a rail head in closed form: the contacts
 // (simulation.narrow_phase: closed_form) that core/src/collision_cull.cpp
 // takes instead of Bullet's GJK and EPA where they are provably exact
 // (docs/model.md "The narrow phase"). Bullet-free, so that it can be
 // tested against Bullet on its own.
 #pragma once
 
+#include <array>
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -45,5 +47,33 @@ struct CylinderBoxContact {
 std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& box_core, double box_margin,
                                                        const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
                                                        double radius, double half_height, double cylinder_margin);
+
+// A cylinder's contact on a prism: a convex polygon across x (a rail head's
+// contour, in (y, z), counter-clockwise, its core: the hull's points)
+// extruded over |x| <= half_length, rounded by `prism_margin`; the
+// cylinder as above, in the prism's frame. Along x the prism is uniform,
+// so its distance to the cylinder is that of the cylinder's outline seen
+// along x (its projection onto the (y, z) plane: the axis's shadow swept
+// by the end disk's ellipse) to the polygon: a plane problem. Given when a
+// pair of points, one on each core, is certified the closest (apart) or a
+// point of one core lies as deep in the other as the least overlap found
+// (pressed in), the cylinder's point within the prism's length:
+//  - an edge of the polygon (a face of the head) against the cylinder's
+//    point furthest towards it;
+//  - the cylinder's side against the polygon's vertex furthest towards it
+//    (a line of the head along the track), by the side's normal across x;
+//  - apart, a rim's point nearest to a vertex's line, by the planes across
+//    the direction that joins them.
+// An end that continues into the next piece of a run (`joined`: the -x
+// end, the +x end) is no end: no way out through it, and a closest point
+// beyond it is the next piece's (given as a distance of +infinity: this
+// piece has no contact). Otherwise nullopt: GJK decides. Feature: face (a
+// polygon edge), edge (the side on a vertex's line), rim_on_edge (a rim on
+// a vertex's line).
+std::optional<CylinderBoxContact> cylinder_prism_contact(const std::vector<Eigen::Vector2d>& polygon,
+                                                         double half_length, std::array<bool, 2> joined,
+                                                         double prism_margin, const Eigen::Vector3d& centre,
+                                                         const Eigen::Vector3d& axis, double radius,
+                                                         double half_height, double cylinder_margin);
 
 }  // namespace derail
