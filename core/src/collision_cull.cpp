@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "derail/cylinder_contact.hpp"
@@ -280,7 +281,9 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
     const bool a_is_cylinder = a->getCollisionShape()->getShapeType() == CYLINDER_SHAPE_PROXYTYPE;
     const btCollisionObjectWrapper* cyl = a_is_cylinder ? a : b;
     const btCollisionObjectWrapper* other = a_is_cylinder ? b : a;
-    if (apart(cyl, other, gap) || (getManifold() && hull_apart(cyl, other, gap, separating_axis_))) {
+    // A rail head's prism in closed form needs no hull test: its own
+    // answer there is as exact, and cheaper.
+    if (apart(cyl, other, gap) || (getManifold() && !prism_ && hull_apart(cyl, other, gap, separating_axis_))) {
       // What Bullet does when GJK finds the shapes apart: drop the old points.
       static thread_local btManifoldArray manifolds;  // kept: no allocation per call
       manifolds.resize(0);
@@ -340,20 +343,64 @@ struct CulledCreateFunc : public btCollisionAlgorithmCreateFunc {
   }
 };
 
+// A transform's twelve numbers, compared exactly: a cached box is valid
+// while the transform it was computed for is bit for bit the present one.
+bool same_transform(const btTransform& a, const btTransform& b) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      if (a.getBasis()[r][c] != b.getBasis()[r][c]) return false;
+  return a.getOrigin().x() == b.getOrigin().x() && a.getOrigin().y() == b.getOrigin().y() &&
+         a.getOrigin().z() == b.getOrigin().z();
+}
+
+// A compound's children in the world, computed once per pose of the
+// compound and shared by all its pairs (a derailed wheelset meets a dozen
+// track objects a step): each child's world transform and box, as Bullet
+// computes them.
+struct CompoundChildren {
+  struct Child {
+    btTransform world;
+    btVector3 lo, hi;
+  };
+  btTransform pose;
+  bool known = false;
+  std::vector<Child> children;
+  const std::vector<Child>& of(const btCompoundShape& compound, const btTransform& compound_world) {
+    if (known && same_transform(pose, compound_world) && int(children.size()) == compound.getNumChildShapes())
+      return children;
+    children.resize(size_t(compound.getNumChildShapes()));
+    for (int i = 0; i < compound.getNumChildShapes(); ++i) {
+      Child& c = children[size_t(i)];
+      c.world = compound_world * compound.getChildTransform(i);
+      compound.getChildShape(i)->getAabb(c.world, c.lo, c.hi);
+    }
+    pose = compound_world;
+    known = true;
+    return children;
+  }
+};
+using ChildrenCache = std::unordered_map<const btCollisionObject*, CompoundChildren>;
+
 // Bullet's compound algorithm (btCompoundCollisionAlgorithm, 3.24), the
 // same steps in the same order on the same numbers, less its repeated
 // bookkeeping: per pair it computed the other shape's bounding box once per
 // child and once more per child algorithm, and each child's world transform
 // and box twice, and walked the compound's AABB tree with a node stack. Here
 // the tree's leaves are listed once in the order its walk visits them (a
-// leaf's box meeting the query's implies its parents' do: they contain it),
-// and each transform and box is computed once: 4 % of a derailed wagon's
-// instructions (70 compound pairs a step, a wheelset's five children each).
-// Any case it does not repeat (no tree, a closest-point query, a child pair
-// callback) goes to Bullet's own.
+// leaf's box meeting the query's implies its parents' do: they contain it);
+// the children's transforms and boxes are computed once per pose of the
+// compound for all its pairs (ChildrenCache), the other shape's box once
+// per pose of it, and the query's box in the compound's frame only when a
+// child's box meets the other's (a child is processed when both tests
+// pass, in the leaves' order, as in Bullet; most pairs of a derailed
+// wheelset have no child near the other object). Any case it does not
+// repeat (no tree, a closest-point query, a child pair callback) goes to
+// Bullet's own.
 class LeanCompoundAlgorithm : public btCompoundCollisionAlgorithm {
  public:
-  using btCompoundCollisionAlgorithm::btCompoundCollisionAlgorithm;
+  LeanCompoundAlgorithm(const btCollisionAlgorithmConstructionInfo& ci, const btCollisionObjectWrapper* a,
+                        const btCollisionObjectWrapper* b, bool swapped, ChildrenCache* cache)
+      : btCompoundCollisionAlgorithm(ci, a, b, swapped), cache_(cache) {}
 
   void processCollision(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
                         const btDispatcherInfo& info, btManifoldResult* result) override {
@@ -381,29 +428,27 @@ class LeanCompoundAlgorithm : public btCompoundCollisionAlgorithm {
     }
 
     const btTransform& compound_world = compound_wrap->getWorldTransform();
-    const btTransform other_in_compound = compound_world.inverse() * other_wrap->getWorldTransform();
-    btVector3 local_lo, local_hi;
-    other_wrap->getCollisionShape()->getAabb(other_in_compound, local_lo, local_hi);
-    const btDbvtVolume bounds = btDbvtVolume::FromMM(local_lo, local_hi);
-    btVector3 other_lo, other_hi;
-    other_wrap->getCollisionShape()->getAabb(other_wrap->getWorldTransform(), other_lo, other_hi);
-    children_.resize(size_t(n));
-    for (Child& c : children_) c.known = false;
-    auto child_at = [&](int i) -> Child& {
-      Child& c = children_[size_t(i)];
-      if (!c.known) {
-        c.world = compound_world * compound->getChildTransform(i);
-        compound->getChildShape(i)->getAabb(c.world, c.lo, c.hi);
-        c.known = true;
-      }
-      return c;
-    };
+    const std::vector<CompoundChildren::Child>& children =
+        (*cache_)[compound_wrap->getCollisionObject()].of(*compound, compound_world);
+    const btTransform& other_world = other_wrap->getWorldTransform();
+    if (!other_known_ || !same_transform(other_pose_, other_world)) {
+      other_wrap->getCollisionShape()->getAabb(other_world, other_lo_, other_hi_);
+      other_pose_ = other_world;
+      other_known_ = true;
+    }
+    std::optional<btDbvtVolume> bounds;  // the other's box in the compound's frame, once needed
 
     for (const btDbvtNode* leaf : leaves_) {
-      if (!Intersect(leaf->volume, bounds)) continue;
       const int i = leaf->dataAsInt;
-      Child& c = child_at(i);
-      if (!TestAabbAgainstAabb2(c.lo, c.hi, other_lo, other_hi)) continue;
+      const CompoundChildren::Child& c = children[size_t(i)];
+      if (!TestAabbAgainstAabb2(c.lo, c.hi, other_lo_, other_hi_)) continue;
+      if (!bounds) {
+        const btTransform other_in_compound = compound_world.inverse() * other_world;
+        btVector3 local_lo, local_hi;
+        other_wrap->getCollisionShape()->getAabb(other_in_compound, local_lo, local_hi);
+        bounds = btDbvtVolume::FromMM(local_lo, local_hi);
+      }
+      if (!Intersect(leaf->volume, *bounds)) continue;
       const btCollisionShape* shape = compound->getChildShape(i);
       btTransform pre = compound->getChildTransform(i);
       if (compound_wrap->m_preTransform) pre = pre * (*compound_wrap->m_preTransform);
@@ -429,8 +474,8 @@ class LeanCompoundAlgorithm : public btCompoundCollisionAlgorithm {
     // A child whose box no longer meets the other's loses its algorithm.
     for (int i = 0; i < n; ++i) {
       if (!m_childCollisionAlgorithms[i]) continue;
-      const Child& c = child_at(i);
-      if (TestAabbAgainstAabb2(c.lo, c.hi, other_lo, other_hi)) continue;
+      const CompoundChildren::Child& c = children[size_t(i)];
+      if (TestAabbAgainstAabb2(c.lo, c.hi, other_lo_, other_hi_)) continue;
       m_childCollisionAlgorithms[i]->~btCollisionAlgorithm();
       m_dispatcher->freeCollisionAlgorithm(m_childCollisionAlgorithms[i]);
       m_childCollisionAlgorithms[i] = nullptr;
@@ -438,12 +483,6 @@ class LeanCompoundAlgorithm : public btCompoundCollisionAlgorithm {
   }
 
  private:
-  struct Child {
-    btTransform world;
-    btVector3 lo, hi;
-    bool known = false;
-  };
-
   // Bullet's own processing, then the tree's leaves in its walk's order
   // (a stack: the second child is popped first) for the next calls.
   void bullets_own(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
@@ -466,20 +505,24 @@ class LeanCompoundAlgorithm : public btCompoundCollisionAlgorithm {
     leaves_revision_ = m_compoundShapeRevision;
   }
 
+  ChildrenCache* cache_;
   btManifoldArray manifolds_;
-  std::vector<Child> children_;
   std::vector<const btDbvtNode*> leaves_;
   int leaves_revision_ = -1;
+  btTransform other_pose_;  // the other object's pose its box was computed for
+  btVector3 other_lo_, other_hi_;
+  bool other_known_ = false;
 };
 
 struct LeanCompoundCreateFunc : public btCollisionAlgorithmCreateFunc {
   bool swapped = false;
   int pool_element = 0;
+  ChildrenCache* cache = nullptr;
   btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
                                                  const btCollisionObjectWrapper* a,
                                                  const btCollisionObjectWrapper* b) override {
     void* mem = algorithm_memory(ci.m_dispatcher1, sizeof(LeanCompoundAlgorithm), pool_element);
-    return new (mem) LeanCompoundAlgorithm(ci, a, b, swapped);
+    return new (mem) LeanCompoundAlgorithm(ci, a, b, swapped, cache);
   }
 };
 
@@ -489,6 +532,7 @@ struct CollisionCull::Impl {
   btGjkEpaPenetrationDepthSolver solver;  // as btDefaultCollisionConfiguration's
   CulledCreateFunc create;
   LeanCompoundCreateFunc compound, compound_swapped;
+  ChildrenCache children;  // shared by both compound create functions' algorithms
 };
 
 CollisionCull::CollisionCull() : impl_(std::make_unique<Impl>()) {
@@ -502,6 +546,7 @@ void CollisionCull::install(btCollisionDispatcher& dispatcher, bool closed_form,
   impl_->create.closed_form = closed_form;
   impl_->create.pool_element = impl_->compound.pool_element = impl_->compound_swapped.pool_element = pool_element;
   impl_->compound_swapped.swapped = true;
+  impl_->compound.cache = impl_->compound_swapped.cache = &impl_->children;
   for (int other : {BOX_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE}) {
     dispatcher.registerCollisionCreateFunc(CYLINDER_SHAPE_PROXYTYPE, other, &impl_->create);
     dispatcher.registerCollisionCreateFunc(other, CYLINDER_SHAPE_PROXYTYPE, &impl_->create);
