@@ -131,7 +131,9 @@ void TimeSeriesRecorder::sample(const World& world) {
       maxima_.wheel_lateral_force.offer(std::abs(w.lateral_force), t, wheel);
       if (w.vertical_force > 0)
         maxima_.derailment_quotient.offer(std::abs(w.lateral_force) / w.vertical_force, t, wheel);
-      if (std::isfinite(w.min_gap)) maxima_.wheel_lift.offer(std::max(0.0, w.min_gap), t, wheel);
+      // Over its rail and on it: a wheel handed over to Bullet is not measured (docs/outputs.md).
+      if (world.wheel_on_rail(int(k), side) && std::isfinite(w.min_gap))
+        maxima_.wheel_lift.offer(std::max(0.0, w.min_gap), t, wheel);
     }
   }
   for (const SeatState& s : world.seats()) {

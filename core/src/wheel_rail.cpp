@@ -582,8 +582,8 @@ void WheelRailContact::patch_forces(const WheelsetState& st, double speed, doubl
   }
 }
 
-WheelsetContact WheelRailContact::compute(const WheelsetState& st, double dt,
-                                          std::array<bool, 2> active) const {
+WheelsetContact WheelRailContact::compute(const WheelsetState& st, double dt, std::array<bool, 2> active,
+                                          std::array<bool, 2> looked_at) const {
   WheelsetContact out;
   const Vec3& p = st.position;
   // Creepages are normalised by the rolling speed; the floor keeps them
@@ -600,6 +600,10 @@ WheelsetContact WheelRailContact::compute(const WheelsetState& st, double dt,
     // A wheel handed over to Bullet collision keeps its gaps (for the
     // hand-back decision) but gets no force from this element.
     const bool want = active[std::size_t(i)];
+    if (!want && !looked_at[std::size_t(i)]) {
+      wc.min_gap = wc.flange_gap = kInf;
+      continue;
+    }
     if (table_ && table_patches(i, p, st.rotation, want, wc)) {
       ++table_hits_;
     } else {

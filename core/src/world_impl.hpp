@@ -485,6 +485,10 @@ struct World::Impl {
   void build_device();
   void build_containment();
   void update_hand_over();
+  // Whether a wheel off its rail could be handed back to the element now:
+  // its geometry holds (the wheelset near upright) and its tape circle is
+  // over its rail head. Only then does the element look at it.
+  bool could_hand_back(const BodyState& s, int side) const;
   void process_contacts();         // impact_law crushing (world_impact.cpp)
   void process_solver_contacts();  // impact_law bullet
   void begin_wall_step();          // before either: the load cells' forces of this step start at 0

@@ -44,6 +44,24 @@ void World::Impl::read_states(bool first) {
 // head from the side (see apply_wheel_rail).
 constexpr double kSideEntryDepth = 0.001;
 
+// Largest yaw and roll (as the axle's x and z components, ~ radians) at
+// which a wheel comes back to the wheel-rail element: 3 deg, ten times what
+// running reaches and more than the device's 40 mm lift or a flange climb
+// tilts a wheelset. The element's lowest-line scan assumes the wheel's plane
+// across the rail; a tumbling wheelset (20 deg of yaw) handed back to it was
+// seen to get 800 MN from a rail it had come over sideways.
+constexpr double kElementMaxTilt = 0.05;
+
+bool World::Impl::could_hand_back(const BodyState& s, int side) const {
+  const Vec3 axle = rotation_of(s).col(1);
+  // The element's geometry (a wheel's lowest line over an extruded rail
+  // profile) holds for small yaw and roll only (kElementMaxTilt).
+  const bool upright = std::abs(axle.x()) < kElementMaxTilt && std::abs(axle.z()) < kElementMaxTilt;
+  const double y_tape = s.position.y() + axle.y() * contact->tape_circle_y(side);
+  const auto [head_lo, head_hi] = rail_head[size_t(side)];
+  return upright && y_tape > head_lo && y_tape < head_hi;
+}
+
 void World::Impl::apply_wheel_rail() {
   for (size_t k = 0; k < wheelsets.size(); ++k) {
     const int id = wheelsets[k].index;
@@ -61,7 +79,10 @@ void World::Impl::apply_wheel_rail() {
     ws.mass = infos[size_t(id)].mass;
     ws.inv_inertia = to_eigen(rb.getInvInertiaTensorWorld());
     if (curved) ws.inv_inertia = to_track * ws.inv_inertia * to_track.transpose();
-    contacts[k] = contact->compute(ws, dt, on_rail[k]);
+    // A wheel off its rail is looked at only where it could come back
+    // (its gaps decide that); elsewhere it is Bullet's alone.
+    const std::array<bool, 2> looked_at{on_rail[k][0] || could_hand_back(s, 0), on_rail[k][1] || could_hand_back(s, 1)};
+    contacts[k] = contact->compute(ws, dt, on_rail[k], looked_at);
     // A wheel clear of its rail head last step (beside it or above it) that
     // is now deep in it came in from the side: its flange back or outer edge
     // sweeps over the head's side, where the element's vertical overlap of
@@ -73,7 +94,7 @@ void World::Impl::apply_wheel_rail() {
       side_entry[k][side] = active[side] && previous_gap[k][side] > 0 && gap < -kSideEntryDepth;
       if (side_entry[k][side]) active[side] = false;
     }
-    if (active != on_rail[k]) contacts[k] = contact->compute(ws, dt, active);
+    if (active != on_rail[k]) contacts[k] = contact->compute(ws, dt, active, looked_at);
     for (size_t side = 0; side < 2; ++side) previous_gap[k][side] = contacts[k].wheel[side].min_gap;
     rb.applyCentralForce(to_bt(to_track.transpose() * contacts[k].force));
     rb.applyTorque(to_bt(to_track.transpose() * contacts[k].torque));
@@ -458,13 +479,6 @@ void World::Impl::absorb_handover_overlaps() {
 // overlap it is handed with is absorbed, not pushed out.
 constexpr double kHandOverOverlap = 0.0005;  // [m]
 
-// Largest yaw and roll (as the axle's x and z components, ~ radians) at
-// which a wheel comes back to the wheel-rail element: 3 deg, ten times what
-// running reaches and more than the device's 40 mm lift or a flange climb
-// tilts a wheelset. The element's lowest-line scan assumes the wheel's plane
-// across the rail; a tumbling wheelset (20 deg of yaw) handed back to it was
-// seen to get 800 MN from a rail it had come over sideways.
-constexpr double kElementMaxTilt = 0.05;
 
 void World::Impl::update_hand_over() {
   const double t = double(steps) * dt;
@@ -486,7 +500,6 @@ void World::Impl::update_hand_over() {
       const double b2b = scenario.vehicle.wheelset.back_to_back;
       const double y_back = s.position.y() + axle.y() * sigma * b2b / 2;
       const double y_outer = s.position.y() + axle.y() * sigma * (b2b / 2 + kWheelWidth);
-      const double y_tape = s.position.y() + axle.y() * contact->tape_circle_y(side);
       const auto [head_lo, head_hi] = rail_head[size_t(side)];
       const double wheel_lo = std::min(y_back, y_outer), wheel_hi = std::max(y_back, y_outer);
       // A yawed wheel's rim near the rail top reaches sideways by about
@@ -496,9 +509,6 @@ void World::Impl::update_hand_over() {
       const double margin = 0.001 + std::abs(axle.x()) * 0.15 + std::abs(axle.z()) * flange_radius;
       const bool clear = wheel_hi < head_lo - margin || wheel_lo > head_hi + margin;
       const bool over = std::isfinite(w.min_gap);
-      // The element's geometry (a wheel's lowest line over an extruded rail
-      // profile) holds for small yaw and roll only (kElementMaxTilt).
-      const bool upright = std::abs(axle.x()) < kElementMaxTilt && std::abs(axle.z()) < kElementMaxTilt;
       // A wheel beside the head but not clear of it by the margins above
       // gets no side contact from the element: Bullet's own overlap test
       // decides when it can take it. Meanwhile nothing holds the wheel out
@@ -521,7 +531,7 @@ void World::Impl::update_hand_over() {
                                         [](const Event& e) { return e.type == "derailment"; });
         if (first) events.push_back({t, "derailment", wheel(side), "first wheel off its rail", 0});
         events.push_back({t, "wheel_off_rail", wheel(side), "handed over to Bullet collision", 0});
-      } else if (!on && upright && over && y_tape > head_lo && y_tape < head_hi && w.min_gap > -0.002) {
+      } else if (!on && over && could_hand_back(s, side) && w.min_gap > -0.002) {
         changed = true;
         on = true;
         events.push_back({t, "wheel_on_rail", wheel(side), "handed back to the wheel-rail element", 0});

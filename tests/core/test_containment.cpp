@@ -104,3 +104,32 @@ TEST(Containment, EnergyNeverRisesWhileTheDcpGuidesTheWagon) {
 
 }  // namespace
 }  // namespace derail
+
+namespace derail {
+namespace {
+
+// summary.json's wheel_lift is a wheel's height over its rail while it is
+// on it (docs/outputs.md): in the Type 3 derailment, where a derailed
+// wheel passing over a rail head had been measured (202 mm), the wheel and
+// time it reports have no wheel_off_rail event that a wheel_on_rail has not
+// undone.
+TEST(Containment, WheelLiftIsMeasuredOnTheRailOnly) {
+  const Scenario sc = test::load("wagon-52kmh-dcp3.yaml", {{"simulation.duration", "1.5 s"}});
+  test::TempDir tmp;
+  RunOptions o;
+  o.out_dir = (tmp.path() / "run").string();
+  const RunResult r = run_scenario(sc, o);
+  ASSERT_EQ(r.status, "completed") << r.message;
+  const Peak& lift = r.maxima.wheel_lift;
+  EXPECT_GT(lift.value, 0.028);
+  bool on = true;
+  for (const Event& e : r.events) {
+    if (e.time > lift.time || e.subject != lift.where) continue;
+    if (e.type == "wheel_off_rail") on = false;
+    if (e.type == "wheel_on_rail") on = true;
+  }
+  EXPECT_TRUE(on) << lift.where << " at " << lift.time << " s";
+}
+
+}  // namespace
+}  // namespace derail

@@ -665,3 +665,25 @@ TEST(WheelRailContactState, ForceIsContinuousAlongALateralSweep) {
 }
 
 }  // namespace
+
+// A wheel off its rail that cannot come back is not looked at (the world
+// passes looked_at false): no force, its gaps +infinity as for a wheel
+// beside its rail; the other wheel's result is the same bit for bit.
+TEST(WheelRail, AWheelNotLookedAtHasNoGapsAndLeavesTheOtherAlone) {
+  const WheelRailContact& c = real_contact();
+  WheelsetState st = resting(0.004, c.equilibrium_height(kLoad) - 0.001);
+  give_mass(st);
+  st.velocity = Vec3(14, 0.1, 0);
+  for (const std::array<bool, 2> active : {std::array<bool, 2>{false, false}, std::array<bool, 2>{false, true}}) {
+    const WheelsetContact all = c.compute(st, 5e-4, active);
+    const WheelsetContact one = c.compute(st, 5e-4, active, {false, true});
+    EXPECT_TRUE(std::isfinite(all.wheel[0].min_gap));
+    EXPECT_TRUE(std::isinf(one.wheel[0].min_gap));
+    EXPECT_TRUE(std::isinf(one.wheel[0].flange_gap));
+    EXPECT_EQ(one.wheel[0].normal_force, 0.0);
+    EXPECT_EQ(one.wheel[1].min_gap, all.wheel[1].min_gap);
+    EXPECT_EQ(one.wheel[1].flange_gap, all.wheel[1].flange_gap);
+    EXPECT_EQ(one.wheel[1].normal_force, all.wheel[1].normal_force);
+    EXPECT_EQ(one.force, all.force);
+  }
+}

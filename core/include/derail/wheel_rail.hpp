@@ -187,9 +187,11 @@ class WheelRailContact {
   // creep stays stable at low speed without changing it when dt -> 0.
   // state.mass <= 0 or dt <= 0 disables that treatment (plain Kalker).
   // Allocation-free, no state between calls. A wheel with active[i] false
-  // (handed over to Bullet collision) gets its gaps computed but no force.
-  WheelsetContact compute(const WheelsetState& state, double dt,
-                          std::array<bool, 2> active = {true, true}) const;
+  // (handed over to Bullet collision) gets its gaps computed but no force;
+  // one with looked_at[i] false too is not looked at (no force, its gaps
+  // +infinity, as for a wheel beside its rail).
+  WheelsetContact compute(const WheelsetState& state, double dt, std::array<bool, 2> active = {true, true},
+                          std::array<bool, 2> looked_at = {true, true}) const;
 
   // Height of the wheelset centre above the rail top at which a centred,
   // level, resting wheelset carries `load` [N] in total (bisection).
