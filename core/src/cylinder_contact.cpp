@@ -548,8 +548,9 @@ std::optional<CylinderBoxContact> cylinder_prism_contact(const std::vector<Eigen
   using Feature = CylinderBoxContact::Feature;
   const int n = int(polygon.size());
   if (n < 3) return std::nullopt;
-  // The contact from the cylinder core's point `k` (within the prism's
-  // length), the cores' signed distance and the normal across x.
+  // The contact from the cylinder core's point `k`, the cores' signed
+  // distance and the normal across x: none beyond a free end (GJK
+  // decides), +infinity beyond a joined one (the next piece's).
   auto contact = [&](Feature feature, double core_distance, const Eigen::Vector2d& normal,
                      const Eigen::Vector3d& k) -> std::optional<CylinderBoxContact> {
     const int end = k.x() > 0 ? 1 : 0;
