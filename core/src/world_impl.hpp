@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <btBulletDynamicsCommon.h>
+#include <BulletCollision/CollisionDispatch/btSimulationIslandManager.h>
 
 #include "alignment/alignment.hpp"
 #include "collision_cull.hpp"
@@ -306,8 +307,9 @@ std::array<float, 3> colour_of(const std::string& category);
 // stepSimulation. Skipped, because they compute nothing any later part
 // reads: the kinematic state (no body is kinematic), predictive contacts
 // (no body has a CCD motion threshold), the activation update (every body
-// has DISABLE_DEACTIVATION), the motion states (no body has one) and a
-// damping of zero. So a step is Bullet's own, bit for bit.
+// has DISABLE_DEACTIVATION), the motion states (no body has one), a
+// damping of zero, and the islands' walks over the static track objects.
+// So a step is Bullet's own, bit for bit.
 class DerailDynamicsWorld : public btDiscreteDynamicsWorld {
  public:
   using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
@@ -359,9 +361,49 @@ class DerailDynamicsWorld : public btDiscreteDynamicsWorld {
   void createPredictiveContacts(btScalar) override {}
   void updateActivationState(btScalar) override {}
 
+  // Bullet's (btDiscreteDynamicsWorld::calculateSimulationIslands and its
+  // island manager's updateActivationState and storeIslandActivationState,
+  // 3.24, as built with STATIC_SIMULATION_ISLAND_OPTIMIZATION): the same
+  // union-find over the same bodies in the world's order, the same unions,
+  // less two walks over every object in the world (hundreds of track
+  // objects, every step) that only find them static. A static object's
+  // island tag stays -1 and its companion id negative, as Bullet leaves
+  // them (it sets -1 then -2); what reads them asks only for the sign.
+  void calculateSimulationIslands() override {
+    btSimulationIslandManager& islands = *getSimulationIslandManager();
+    btUnionFind& union_find = islands.getUnionFind();
+    dynamic_.clear();
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i)
+      if (!m_nonStaticRigidBodies[i]->isStaticOrKinematicObject()) dynamic_.push_back(m_nonStaticRigidBodies[i]);
+    std::sort(dynamic_.begin(), dynamic_.end(), [](const btCollisionObject* a, const btCollisionObject* b) {
+      return a->getWorldArrayIndex() < b->getWorldArrayIndex();
+    });
+    for (std::size_t k = 0; k < dynamic_.size(); ++k) {
+      dynamic_[k]->setIslandTag(int(k));
+      dynamic_[k]->setCompanionId(-1);
+      dynamic_[k]->setHitFraction(1);
+    }
+    union_find.reset(int(dynamic_.size()));
+    islands.findUnions(getDispatcher(), this);
+    auto unite = [&](const btCollisionObject* a, const btCollisionObject* b) {
+      if (a && !a->isStaticOrKinematicObject() && b && !b->isStaticOrKinematicObject())
+        union_find.unite(a->getIslandTag(), b->getIslandTag());
+    };
+    for (int i = 0; i < m_predictiveManifolds.size(); ++i)
+      unite(m_predictiveManifolds[i]->getBody0(), m_predictiveManifolds[i]->getBody1());
+    for (int i = 0; i < m_constraints.size(); ++i)
+      if (m_constraints[i]->isEnabled()) unite(&m_constraints[i]->getRigidBodyA(), &m_constraints[i]->getRigidBodyB());
+    for (std::size_t k = 0; k < dynamic_.size(); ++k) {
+      dynamic_[k]->setIslandTag(union_find.find(int(k)));
+      union_find.getElement(int(k)).m_sz = dynamic_[k]->getWorldArrayIndex();
+      dynamic_[k]->setCompanionId(-1);
+    }
+  }
+
  private:
   bool detected_ = false;
   std::vector<btRigidBody*> moving_;  // this step's bodies, in world order
+  std::vector<btCollisionObject*> dynamic_;  // the islands' bodies, in world order
 };
 
 // Bullet's ball joint less its legacy Jacobian: buildJacobian fills, every
