@@ -14,9 +14,14 @@
 
 #include <Eigen/Geometry>
 
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btCollisionWorld.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 
+#include "../../core/src/collision_cull.hpp"
 #include "derail/cylinder_contact.hpp"
 #include "test_bullet_gjk.hpp"
 #include "test_support.hpp"
@@ -264,4 +269,67 @@ TEST(PrismContact, AJoinedEndPassesTheContactToTheNextPiece) {
               first, second, left_to_gjk);
   EXPECT_GT(first, 300);
   EXPECT_GT(second, 300);
+}
+
+// In a collision world with derail's algorithms (closed_form), a flange's
+// rim just apart from a rail head's hull (the head's points at both ends,
+// as world_build.cpp makes it) gets its contact point from the closed
+// form, not from GJK: the manifold's distance is the closed form's (to
+// the round-off of the manifold's refresh, which recomputes it from the
+// stored points), where GJK's lies more than 0.1 um above. So the hull is
+// recognised as a prism.
+TEST(PrismContact, ARailHeadsHullGoesThroughTheClosedForm) {
+  const std::vector<Eigen::Vector2d> polygon = head_polygon();
+  // A rim apart by under 1 mm, where GJK stops short by more than 0.1 um.
+  Rng rng{5};
+  std::optional<Case> rim;
+  for (int trial = 0; trial < 20000 && !rim; ++trial) {
+    const Case c = random_case(polygon, rng);
+    const auto mine = closed_form(polygon, c);
+    double distance = 0;
+    Eigen::Vector3d normal;
+    if (mine && mine->feature == Feature::rim_on_edge && mine->distance > 0 && mine->distance < 0.001 &&
+        bullet_contact(polygon, c, &distance, &normal) && distance - mine->distance > 1e-7)
+      rim = c;
+  }
+  ASSERT_TRUE(rim);
+  btDefaultCollisionConfiguration config;
+  derail::CollisionCull cull;
+  btCollisionDispatcher dispatcher(&config);
+  cull.install(dispatcher, true);
+  btDbvtBroadphase broadphase;
+  btCollisionWorld world(&dispatcher, &broadphase, &config);
+  btConvexHullShape head;
+  for (double x : {-kHalfLength, kHalfLength})
+    for (const Eigen::Vector2d& p : polygon) head.addPoint(btVector3(x, p.x(), p.y()), false);
+  head.recalcLocalAabb();
+  head.setMargin(kHeadMargin);
+  btCylinderShape wheel(btVector3(rim->radius, rim->half_height, rim->radius));
+  wheel.setMargin(kCylinderMargin);
+  btCollisionObject rail, part;
+  rail.setCollisionShape(&head);
+  part.setCollisionShape(&wheel);
+  btMatrix3x3 basis;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) basis[r][k] = rim->rotation(r, k);
+  part.setWorldTransform(btTransform(basis, btVector3(rim->origin.x(), rim->origin.y(), rim->origin.z())));
+  world.addCollisionObject(&rail);
+  world.addCollisionObject(&part);
+  world.performDiscreteCollisionDetection();
+  ASSERT_EQ(dispatcher.getNumManifolds(), 1);
+  const btPersistentManifold* m = dispatcher.getManifoldByIndexInternal(0);
+  ASSERT_EQ(m->getNumContacts(), 1);
+  // The closed form on the shape's own core (setMargin rounds the core's
+  // extents), the hull's points as its polygon.
+  const btVector3 core = wheel.getHalfExtentsWithoutMargin();
+  const auto expected = derail::cylinder_prism_contact(polygon, kHalfLength, {false, false}, kHeadMargin, rim->origin,
+                                                       rim->axis(), core.x(), core.y(), kCylinderMargin);
+  ASSERT_TRUE(expected);
+  EXPECT_NEAR(m->getContactPoint(0).getDistance(), expected->distance, 1e-12);  // the refresh recomputes it
+  double gjk = 0;
+  Eigen::Vector3d normal;
+  ASSERT_TRUE(bullet_contact(polygon, *rim, &gjk, &normal));
+  EXPECT_GT(gjk - m->getContactPoint(0).getDistance(), 1e-7);
+  world.removeCollisionObject(&part);
+  world.removeCollisionObject(&rail);
 }
