@@ -479,7 +479,6 @@ void World::Impl::absorb_handover_overlaps() {
 // overlap it is handed with is absorbed, not pushed out.
 constexpr double kHandOverOverlap = 0.0005;  // [m]
 
-
 void World::Impl::update_hand_over() {
   const double t = double(steps) * dt;
   for (size_t k = 0; k < wheelsets.size(); ++k) {
