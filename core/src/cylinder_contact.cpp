@@ -292,6 +292,32 @@ double overlap_along(const Eigen::Vector3d& u, const Eigen::Vector3d& box_core, 
   return box_highest(u, box_core) - cylinder_lowest(u, centre, axis, radius, half_height);
 }
 
+// 32 points evenly round the unit circle, as (cos x, sin x).
+const std::array<Eigen::Vector2d, 32>& ring_of_32() {
+  static const std::array<Eigen::Vector2d, 32> ring = [] {
+    std::array<Eigen::Vector2d, 32> a;
+    for (int n = 0; n < 32; ++n) a[size_t(n)] = {std::cos(2 * M_PI * n / 32), std::sin(2 * M_PI * n / 32)};
+    return a;
+  }();
+  return ring;
+}
+
+// Half the slope of a rim point's squared distance from a line, at
+// (cos x, sin x): g = w . dw/dx = a1 cos x + b1 sin x + a2 cos 2x + b2 sin 2x,
+// with w = rim.offset(x); and its derivative.
+struct RimSlope {
+  double a1, b1, a2, b2;
+  explicit RimSlope(const RimAcrossLine& rim)
+      : a1(rim.a0.dot(rim.pv)), b1(-rim.a0.dot(rim.pu)), a2(rim.pu.dot(rim.pv)),
+        b2(0.5 * (rim.pv.squaredNorm() - rim.pu.squaredNorm())) {}
+  double g(const Eigen::Vector2d& cs) const {
+    return a1 * cs.x() + b1 * cs.y() + a2 * (cs.x() * cs.x() - cs.y() * cs.y()) + 2 * b2 * cs.x() * cs.y();
+  }
+  double dg(const Eigen::Vector2d& cs) const {
+    return -a1 * cs.y() + b1 * cs.x() - 4 * a2 * cs.x() * cs.y() + 2 * b2 * (cs.x() * cs.x() - cs.y() * cs.y());
+  }
+};
+
 // The rim points whose distance to the line is stationary, on the parts of
 // the rim within `reach` of the line: `each` is called with (cos x, sin x)
 // of each. Across the line the rim point is w = rim.offset(x); the
@@ -303,22 +329,13 @@ double overlap_along(const Eigen::Vector3d& u, const Eigen::Vector3d& box_core, 
 // most one root, found by regula falsi (Illinois) when g changes sign.
 template <class Each>
 void rim_line_stationary(const RimAcrossLine& rim, double reach, Each&& each) {
-  const Eigen::Vector3d &a0 = rim.a0, &pu = rim.pu, &pv = rim.pv;
   constexpr int kArcs = 32;
-  static const std::array<Eigen::Vector2d, kArcs> kRing = [] {
-    std::array<Eigen::Vector2d, kArcs> a;
-    for (int n = 0; n < kArcs; ++n) a[size_t(n)] = {std::cos(2 * M_PI * n / kArcs), std::sin(2 * M_PI * n / kArcs)};
-    return a;
-  }();
-  const double a1 = a0.dot(pv), b1 = -a0.dot(pu), a2 = pu.dot(pv), b2 = 0.5 * (pv.squaredNorm() - pu.squaredNorm());
-  const double curvature = std::hypot(a1, b1) + 4 * std::hypot(a2, b2);  // bounds |g''|
-  const double slope = pu.norm() + pv.norm();                            // bounds the distance's slope
-  auto g = [&](const Eigen::Vector2d& cs) {
-    return a1 * cs.x() + b1 * cs.y() + a2 * (cs.x() * cs.x() - cs.y() * cs.y()) + 2 * b2 * cs.x() * cs.y();
-  };
-  auto dg = [&](const Eigen::Vector2d& cs) {
-    return -a1 * cs.y() + b1 * cs.x() - 4 * a2 * cs.x() * cs.y() + 2 * b2 * (cs.x() * cs.x() - cs.y() * cs.y());
-  };
+  const std::array<Eigen::Vector2d, kArcs>& kRing = ring_of_32();
+  const RimSlope rs(rim);
+  const double curvature = std::hypot(rs.a1, rs.b1) + 4 * std::hypot(rs.a2, rs.b2);  // bounds |g''|
+  const double slope = rim.pu.norm() + rim.pv.norm();                                // bounds the distance's slope
+  auto g = [&](const Eigen::Vector2d& cs) { return rs.g(cs); };
+  auto dg = [&](const Eigen::Vector2d& cs) { return rs.dg(cs); };
   auto distance = [&](const Eigen::Vector2d& cs) { return rim.offset(cs).norm(); };
   struct Arc {
     Eigen::Vector2d from, to;
@@ -478,7 +495,8 @@ Eigen::Vector3d across_x(const Eigen::Vector2d& d) { return {0, d.x(), d.y()}; }
 Eigen::Vector2d seen_along_x(const Eigen::Vector3d& p) { return {p.y(), p.z()}; }
 
 // The cylinder core's point furthest along `towards` (an end disk's rim;
-// the +axis end on a tie).
+// the +axis end on a tie). deepest_overlap's own, normalised otherwise, is
+// kept apart: each keeps its rounding, so each path keeps its bytes.
 Eigen::Vector3d cylinder_support(const Eigen::Vector3d& towards, const Eigen::Vector3d& centre,
                                  const Eigen::Vector3d& axis, double radius, double half_height) {
   const double along = towards.dot(axis);
@@ -505,22 +523,20 @@ double polygon_highest(const std::vector<Eigen::Vector2d>& polygon, const Eigen:
 // and a step leaving the bracket, or uphill, is a bisection.
 std::optional<Eigen::Vector2d> rim_point_nearest_line(const RimAcrossLine& rim) {
   if (std::optional<Eigen::Vector2d> cs = rim_nearest_line(rim)) return cs;
-  constexpr int kPoints = 32;
-  constexpr double kArc = 2 * M_PI / kPoints;
-  static const std::array<Eigen::Vector2d, kPoints> kRing = [] {
-    std::array<Eigen::Vector2d, kPoints> a;
-    for (int n = 0; n < kPoints; ++n) a[size_t(n)] = {std::cos(kArc * n), std::sin(kArc * n)};
-    return a;
-  }();
+  const std::array<Eigen::Vector2d, 32>& ring = ring_of_32();
+  constexpr double kArc = 2 * M_PI / 32;
   int nearest = 0;
   double least = INFINITY;
-  for (int n = 0; n < kPoints; ++n)
-    if (const double f = rim.offset(kRing[size_t(n)]).squaredNorm(); f < least) least = f, nearest = n;
-  const Eigen::Vector3d &a0 = rim.a0, &pu = rim.pu, &pv = rim.pv;
-  const double a1 = a0.dot(pv), b1 = -a0.dot(pu), a2 = pu.dot(pv), b2 = 0.5 * (pv.squaredNorm() - pu.squaredNorm());
-  auto g = [&](double x) { return a1 * std::cos(x) + b1 * std::sin(x) + a2 * std::cos(2 * x) + b2 * std::sin(2 * x); };
+  for (int n = 0; n < 32; ++n)
+    if (const double f = rim.offset(ring[size_t(n)]).squaredNorm(); f < least) least = f, nearest = n;
+  // RimSlope's g and g', written in the angle itself: the bracket and the
+  // steps are angles.
+  const RimSlope rs(rim);
+  auto g = [&](double x) {
+    return rs.a1 * std::cos(x) + rs.b1 * std::sin(x) + rs.a2 * std::cos(2 * x) + rs.b2 * std::sin(2 * x);
+  };
   auto dg = [&](double x) {
-    return -a1 * std::sin(x) + b1 * std::cos(x) - 2 * a2 * std::sin(2 * x) + 2 * b2 * std::cos(2 * x);
+    return -rs.a1 * std::sin(x) + rs.b1 * std::cos(x) - 2 * rs.a2 * std::sin(2 * x) + 2 * rs.b2 * std::cos(2 * x);
   };
   double lo = kArc * (nearest - 1), hi = kArc * (nearest + 1), x = kArc * nearest;
   if (!(g(lo) <= 0 && g(hi) >= 0)) return std::nullopt;

@@ -328,11 +328,7 @@ class DerailDynamicsWorld : public btDiscreteDynamicsWorld {
   // are updated in the world's own order, which shapes the broadphase tree.
   void updateAabbs() override {
     if (getForceUpdateAllAabbs()) return btDiscreteDynamicsWorld::updateAabbs();
-    moving_.clear();
-    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) moving_.push_back(m_nonStaticRigidBodies[i]);
-    std::sort(moving_.begin(), moving_.end(), [](const btRigidBody* a, const btRigidBody* b) {
-      return a->getWorldArrayIndex() < b->getWorldArrayIndex();
-    });
+    in_world_order(moving_);
     for (btRigidBody* b : moving_)
       if (b->isActive()) updateSingleAabb(b);
   }
@@ -372,12 +368,9 @@ class DerailDynamicsWorld : public btDiscreteDynamicsWorld {
   void calculateSimulationIslands() override {
     btSimulationIslandManager& islands = *getSimulationIslandManager();
     btUnionFind& union_find = islands.getUnionFind();
-    dynamic_.clear();
-    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i)
-      if (!m_nonStaticRigidBodies[i]->isStaticOrKinematicObject()) dynamic_.push_back(m_nonStaticRigidBodies[i]);
-    std::sort(dynamic_.begin(), dynamic_.end(), [](const btCollisionObject* a, const btCollisionObject* b) {
-      return a->getWorldArrayIndex() < b->getWorldArrayIndex();
-    });
+    // Not moving_: a loose sleeper may have joined the world since the AABBs were updated.
+    in_world_order(dynamic_);
+    std::erase_if(dynamic_, [](const btRigidBody* b) { return b->isStaticOrKinematicObject(); });
     for (std::size_t k = 0; k < dynamic_.size(); ++k) {
       dynamic_[k]->setIslandTag(int(k));
       dynamic_[k]->setCompanionId(-1);
@@ -401,9 +394,19 @@ class DerailDynamicsWorld : public btDiscreteDynamicsWorld {
   }
 
  private:
+  // The bodies in the world's order (m_nonStaticRigidBodies holds them in
+  // the order they were added, or added again).
+  void in_world_order(std::vector<btRigidBody*>& out) const {
+    out.clear();
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) out.push_back(m_nonStaticRigidBodies[i]);
+    std::sort(out.begin(), out.end(), [](const btRigidBody* a, const btRigidBody* b) {
+      return a->getWorldArrayIndex() < b->getWorldArrayIndex();
+    });
+  }
+
   bool detected_ = false;
-  std::vector<btRigidBody*> moving_;  // this step's bodies, in world order
-  std::vector<btCollisionObject*> dynamic_;  // the islands' bodies, in world order
+  std::vector<btRigidBody*> moving_;   // this step's bodies, in world order
+  std::vector<btRigidBody*> dynamic_;  // the islands' bodies, in world order
 };
 
 // Bullet's ball joint less its legacy Jacobian: buildJacobian fills, every
@@ -530,7 +533,7 @@ struct World::Impl {
   // Whether a wheel off its rail could be handed back to the element now:
   // its geometry holds (the wheelset near upright) and its tape circle is
   // over its rail head. Only then does the element look at it.
-  bool could_hand_back(const BodyState& s, int side) const;
+  bool could_hand_back(const BodyState& s, const Vec3& axle, int side) const;
   void process_contacts();         // impact_law crushing (world_impact.cpp)
   void process_solver_contacts();  // impact_law bullet
   void begin_wall_step();          // before either: the load cells' forces of this step start at 0

@@ -52,8 +52,7 @@ constexpr double kSideEntryDepth = 0.001;
 // seen to get 800 MN from a rail it had come over sideways.
 constexpr double kElementMaxTilt = 0.05;
 
-bool World::Impl::could_hand_back(const BodyState& s, int side) const {
-  const Vec3 axle = rotation_of(s).col(1);
+bool World::Impl::could_hand_back(const BodyState& s, const Vec3& axle, int side) const {
   // The element's geometry (a wheel's lowest line over an extruded rail
   // profile) holds for small yaw and roll only (kElementMaxTilt).
   const bool upright = std::abs(axle.x()) < kElementMaxTilt && std::abs(axle.z()) < kElementMaxTilt;
@@ -81,7 +80,9 @@ void World::Impl::apply_wheel_rail() {
     if (curved) ws.inv_inertia = to_track * ws.inv_inertia * to_track.transpose();
     // A wheel off its rail is looked at only where it could come back
     // (its gaps decide that); elsewhere it is Bullet's alone.
-    const std::array<bool, 2> looked_at{on_rail[k][0] || could_hand_back(s, 0), on_rail[k][1] || could_hand_back(s, 1)};
+    const Vec3 axle = ws.rotation.col(1);
+    const std::array<bool, 2> looked_at{on_rail[k][0] || could_hand_back(s, axle, 0),
+                                        on_rail[k][1] || could_hand_back(s, axle, 1)};
     contacts[k] = contact->compute(ws, dt, on_rail[k], looked_at);
     // A wheel clear of its rail head last step (beside it or above it) that
     // is now deep in it came in from the side: its flange back or outer edge
@@ -530,7 +531,7 @@ void World::Impl::update_hand_over() {
                                         [](const Event& e) { return e.type == "derailment"; });
         if (first) events.push_back({t, "derailment", wheel(side), "first wheel off its rail", 0});
         events.push_back({t, "wheel_off_rail", wheel(side), "handed over to Bullet collision", 0});
-      } else if (!on && over && could_hand_back(s, side) && w.min_gap > -0.002) {
+      } else if (!on && over && could_hand_back(s, axle, side) && w.min_gap > -0.002) {
         changed = true;
         on = true;
         events.push_back({t, "wheel_on_rail", wheel(side), "handed back to the wheel-rail element", 0});

@@ -47,6 +47,15 @@ std::vector<Eigen::Vector2d> head_polygon() {
   return p;
 }
 
+// The head's hull as world_build.cpp makes one: the polygon at both ends
+// of the piece.
+void build_head(btConvexHullShape& head, const std::vector<Eigen::Vector2d>& polygon) {
+  for (double x : {-kHalfLength, kHalfLength})
+    for (const Eigen::Vector2d& p : polygon) head.addPoint(btVector3(x, p.x(), p.y()), false);
+  head.recalcLocalAabb();
+  head.setMargin(kHeadMargin);
+}
+
 // A wheel part (outer radius and half height, axis y) posed in the head's frame.
 struct Case {
   double radius, half_height;
@@ -61,10 +70,7 @@ bool bullet_contact(const std::vector<Eigen::Vector2d>& polygon, const Case& c, 
   btCylinderShape cylinder(btVector3(c.radius, c.half_height, c.radius));
   cylinder.setMargin(kCylinderMargin);
   btConvexHullShape head;
-  for (double x : {-kHalfLength, kHalfLength})
-    for (const Eigen::Vector2d& p : polygon) head.addPoint(btVector3(x, p.x(), p.y()), false);
-  head.recalcLocalAabb();
-  head.setMargin(kHeadMargin);
+  build_head(head, polygon);
   return derail::test::bullet_signed_distance(cylinder, c.rotation, c.origin, head, distance, normal);
 }
 
@@ -300,10 +306,7 @@ TEST(PrismContact, ARailHeadsHullGoesThroughTheClosedForm) {
   btDbvtBroadphase broadphase;
   btCollisionWorld world(&dispatcher, &broadphase, &config);
   btConvexHullShape head;
-  for (double x : {-kHalfLength, kHalfLength})
-    for (const Eigen::Vector2d& p : polygon) head.addPoint(btVector3(x, p.x(), p.y()), false);
-  head.recalcLocalAabb();
-  head.setMargin(kHeadMargin);
+  build_head(head, polygon);
   btCylinderShape wheel(btVector3(rim->radius, rim->half_height, rim->radius));
   wheel.setMargin(kCylinderMargin);
   btCollisionObject rail, part;
