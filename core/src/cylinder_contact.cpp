@@ -686,6 +686,15 @@ std::optional<CylinderBoxContact> cylinder_prism_contact(const std::vector<Eigen
   return std::nullopt;
 }
 
+double cylinder_prism_separation(const std::vector<Eigen::Vector2d>& polygon, double prism_margin,
+                                 const Eigen::Vector2d& u, const Eigen::Vector3d& centre,
+                                 const Eigen::Vector3d& axis, double radius, double half_height,
+                                 double cylinder_margin) {
+  int at = 0;
+  return cylinder_lowest(across_x(u), centre, axis, radius, half_height) - cylinder_margin -
+         (polygon_highest(polygon, u, &at) + prism_margin);
+}
+
 std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& box_core, double box_margin,
                                                        const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
                                                        double radius, double half_height, double cylinder_margin) {

@@ -336,3 +336,45 @@ TEST(PrismContact, ARailHeadsHullGoesThroughTheClosedForm) {
   world.removeCollisionObject(&part);
   world.removeCollisionObject(&rail);
 }
+
+// The cull in front of a rail head's closed form (collision_cull.cpp's
+// prism_apart) drops a pair when the plane across the pair's last normal
+// holds the shapes more than a gap apart; that is sound only if the
+// separation along any direction never exceeds the rounded shapes' signed
+// distance. It never does (against brute force, over random directions
+// and the closed form's own normals), and along the closed form's normal
+// of shapes apart it is that distance: the direction keeps proving a
+// wheel apart while it stays beside the head.
+TEST(PrismContact, ASeparationAcrossAnyDirectionBoundsTheDistance) {
+  const std::vector<Eigen::Vector2d> polygon = head_polygon();
+  Rng rng{31};
+  int apart = 0;
+  double worst_over = -INFINITY, worst_own = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const Case c = random_case(polygon, rng);
+    const double brute = brute_signed_distance(polygon, c) - kCylinderMargin - kHeadMargin;
+    auto separation = [&](const Eigen::Vector2d& u) {
+      return derail::cylinder_prism_separation(polygon, kHeadMargin, u, c.origin, c.axis(),
+                                               c.radius - kCylinderMargin, c.half_height - kCylinderMargin,
+                                               kCylinderMargin);
+    };
+    for (int k = 0; k < 8; ++k) {
+      const double phi = rng(-M_PI, M_PI);
+      const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
+      const double s = separation(u);
+      EXPECT_NEAR(s, separation_across(polygon, c, u) - kCylinderMargin - kHeadMargin, 1e-12) << "trial " << trial;
+      EXPECT_LE(s, brute + 1e-12) << "trial " << trial;
+      worst_over = std::max(worst_over, s - brute);
+    }
+    const auto mine = closed_form(polygon, c);
+    if (!mine || !(mine->distance > 0) || !std::isfinite(mine->distance)) continue;
+    ++apart;
+    const double own = separation({mine->normal.y(), mine->normal.z()});
+    EXPECT_NEAR(own, mine->distance, 1e-9) << "trial " << trial;
+    worst_own = std::max(worst_own, std::abs(own - mine->distance));
+  }
+  std::printf("separation at most %.2g m above the distance over 4800 directions; along the closed form's own "
+              "normal within %.2g m of its distance in %d cases apart\n",
+              worst_over, worst_own, apart);
+  EXPECT_GT(apart, 100);
+}

@@ -76,4 +76,15 @@ std::optional<CylinderBoxContact> cylinder_prism_contact(const std::vector<Eigen
                                                          const Eigen::Vector3d& axis, double radius,
                                                          double half_height, double cylinder_margin);
 
+// How far a plane across `u` (a unit direction across x, out of the
+// prism) holds the cylinder beyond it and the prism behind it, both
+// rounded by their margins: the cylinder's lowest point along u less the
+// polygon's highest. Greater than a gap, it proves the shapes at least that
+// far apart; the prism's length does not matter (the plane bounds it
+// whole).
+double cylinder_prism_separation(const std::vector<Eigen::Vector2d>& polygon, double prism_margin,
+                                 const Eigen::Vector2d& u, const Eigen::Vector3d& centre,
+                                 const Eigen::Vector3d& axis, double radius, double half_height,
+                                 double cylinder_margin);
+
 }  // namespace derail
