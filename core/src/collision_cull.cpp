@@ -212,11 +212,11 @@ std::optional<Prism> prism_of(const btConvexHullShape& hull) {
 // form (cylinder_box_contact, cylinder_prism_contact), given to the pair's
 // manifold as GJK's would be: the point within Bullet's distance threshold
 // is added, then the manifold's points refreshed. False when GJK must
-// decide. On a prism, `prism_normal` keeps the contact's normal across it
-// (prism_apart's next direction).
+// decide. `last_normal` keeps the contact's normal in the other shape's
+// frame (plane_apart's next direction).
 bool add_closed_form_contact(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b, bool a_is_cylinder,
                              const Prism* prism, btPersistentManifold* manifold, btManifoldResult* result,
-                             std::optional<Eigen::Vector2d>& prism_normal) {
+                             std::optional<Eigen::Vector3d>& last_normal) {
   const btCollisionObjectWrapper* cyl = a_is_cylinder ? a : b;
   const btCollisionObjectWrapper* other = a_is_cylinder ? b : a;
   const int type = other->getCollisionShape()->getShapeType();
@@ -237,8 +237,8 @@ bool add_closed_form_contact(const btCollisionObjectWrapper* a, const btCollisio
   } else {
     c = cylinder_prism_contact(prism->polygon, prism->half_length, ends_joined(*other->getCollisionObject()),
                                other_margin, centre, axis_e, core[(up + 1) % 3], core[up], cs->getMargin());
-    if (c && std::isfinite(c->distance)) prism_normal = Eigen::Vector2d(c->normal.y(), c->normal.z());
   }
+  if (c && std::isfinite(c->distance)) last_normal = c->normal;
   if (!c) return false;
   result->setPersistentManifold(manifold);
   const double threshold = cs->getMargin() + other_margin + manifold->getContactBreakingThreshold() +
@@ -256,21 +256,27 @@ bool add_closed_form_contact(const btCollisionObjectWrapper* a, const btCollisio
   return true;
 }
 
-// Whether a cylinder stands more than `gap` off a rail head's prism
-// (margins included) across `u`, a direction across the head in its frame:
-// the closed form's last normal for the pair, which stays the separating
-// direction while a wheel runs beside or above the head.
-bool prism_apart(const btCollisionObjectWrapper* cyl, const btCollisionObjectWrapper* head, const Prism& prism,
-                 const Eigen::Vector2d& u, double gap) {
+// Whether a cylinder stands more than `gap` off a box or a rail head's
+// prism (margins included) across `u`, a direction in the other shape's
+// frame: the closed form's last normal for the pair, which stays a
+// separating direction while a wheel runs beside a head or clear over a
+// sleeper.
+bool plane_apart(const btCollisionObjectWrapper* cyl, const btCollisionObjectWrapper* other, const Prism* prism,
+                 const Eigen::Vector3d& u, double gap) {
   const auto* cs = static_cast<const btCylinderShape*>(cyl->getCollisionShape());
   const int up = cs->getUpAxis();
   const btVector3& core = cs->getHalfExtentsWithoutMargin();
-  const btTransform rel = head->getWorldTransform().inverseTimes(cyl->getWorldTransform());
-  const btVector3 axis = rel.getBasis().getColumn(up);
-  return cylinder_prism_separation(prism.polygon, head->getCollisionShape()->getMargin(), u,
-                                   Eigen::Vector3d(rel.getOrigin().x(), rel.getOrigin().y(), rel.getOrigin().z()),
-                                   Eigen::Vector3d(axis.x(), axis.y(), axis.z()), core[(up + 1) % 3], core[up],
-                                   cs->getMargin()) > gap;
+  const btTransform rel = other->getWorldTransform().inverseTimes(cyl->getWorldTransform());
+  const btVector3 a = rel.getBasis().getColumn(up);
+  const Eigen::Vector3d centre(rel.getOrigin().x(), rel.getOrigin().y(), rel.getOrigin().z());
+  const Eigen::Vector3d axis(a.x(), a.y(), a.z());
+  const double margin = other->getCollisionShape()->getMargin();
+  if (prism)
+    return cylinder_prism_separation(prism->polygon, margin, {u.y(), u.z()}, centre, axis, core[(up + 1) % 3],
+                                     core[up], cs->getMargin()) > gap;
+  const btVector3& box = static_cast<const btBoxShape*>(other->getCollisionShape())->getHalfExtentsWithoutMargin();
+  return cylinder_box_separation(Eigen::Vector3d(box.x(), box.y(), box.z()), margin, u, centre, axis,
+                                 core[(up + 1) % 3], core[up], cs->getMargin()) > gap;
 }
 
 class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
@@ -303,7 +309,7 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
     const btCollisionObjectWrapper* other = a_is_cylinder ? b : a;
     // A rail head's prism in closed form needs no hull test: its own
     // answer there is as exact, and cheaper.
-    if ((prism_ && prism_normal_ && prism_apart(cyl, other, *prism_, *prism_normal_, gap)) || apart(cyl, other, gap) ||
+    if ((last_normal_ && plane_apart(cyl, other, prism_, *last_normal_, gap)) || apart(cyl, other, gap) ||
         (getManifold() && !prism_ && hull_apart(cyl, other, gap, separating_axis_))) {
       // What Bullet does when GJK finds the shapes apart: drop the old points.
       static thread_local btManifoldArray manifolds;  // kept: no allocation per call
@@ -318,7 +324,7 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
     }
     // A cylinder's contact on a box or a rail head in closed form
     // (narrow_phase: closed_form, whose algorithms make their manifold).
-    if (own_manifold_ && add_closed_form_contact(a, b, a_is_cylinder, prism_, own_manifold_, result, prism_normal_))
+    if (own_manifold_ && add_closed_form_contact(a, b, a_is_cylinder, prism_, own_manifold_, result, last_normal_))
       return;
     btConvexConvexAlgorithm::processCollision(a, b, info, result);
   }
@@ -326,7 +332,7 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
  private:
   double gap_ = -1;  // the pair's breaking threshold + 1 mm, once known
   btVector3 separating_axis_{0, 0, 0};  // the direction that last proved a hull apart
-  std::optional<Eigen::Vector2d> prism_normal_;  // on a rail head: the closed form's last normal across it
+  std::optional<Eigen::Vector3d> last_normal_;  // the closed form's last normal, in the other shape's frame
 };
 
 // An algorithm's memory: from the dispatcher's pool when it fits the pool's

@@ -686,6 +686,13 @@ std::optional<CylinderBoxContact> cylinder_prism_contact(const std::vector<Eigen
   return std::nullopt;
 }
 
+double cylinder_box_separation(const Eigen::Vector3d& box_core, double box_margin, const Eigen::Vector3d& u,
+                               const Eigen::Vector3d& centre, const Eigen::Vector3d& axis, double radius,
+                               double half_height, double cylinder_margin) {
+  return cylinder_lowest(u, centre, axis, radius, half_height) - cylinder_margin -
+         (box_highest(u, box_core) + box_margin);
+}
+
 double cylinder_prism_separation(const std::vector<Eigen::Vector2d>& polygon, double prism_margin,
                                  const Eigen::Vector2d& u, const Eigen::Vector3d& centre,
                                  const Eigen::Vector3d& axis, double radius, double half_height,

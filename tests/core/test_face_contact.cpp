@@ -309,6 +309,46 @@ TEST(FaceContact, IsTheDistanceOrDepthWhereItAnswers) {
   EXPECT_GT(penetrating, 5000);
 }
 
+// The cull in front of the closed form (collision_cull.cpp's plane_apart)
+// drops a pair when the plane across the pair's last normal holds the
+// shapes more than a gap apart; sound only if the separation along a
+// direction never exceeds the shapes' signed distance. Against Bullet's
+// (never below the true one: GJK stops above it, EPA short of the depth)
+// over random directions it never does, it is the textbook separation of
+// the cores less the margins, and along the closed form's own normal of
+// shapes apart it is their distance.
+TEST(FaceContact, ASeparationAcrossAnyDirectionBoundsTheDistance) {
+  Rng rng{41};
+  int apart = 0;
+  double worst_over = -INFINITY, worst_own = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const Case c = random_case(rng);
+    const Cores k = cores_of(c);
+    double distance = 0;
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+    ASSERT_TRUE(bullet_contact(c, &distance, &normal)) << "trial " << trial;
+    auto separation = [&](const Eigen::Vector3d& u) {
+      return derail::cylinder_box_separation(k.half, kMargin, u, k.centre, k.axis, k.r, k.h, kMargin);
+    };
+    for (int n = 0; n < 8; ++n) {
+      const Eigen::Vector3d u = Eigen::Vector3d(rng(-1, 1), rng(-1, 1), rng(-1, 1)).normalized();
+      const double s = separation(u);
+      EXPECT_NEAR(s, separation_along(k, u) - 2 * kMargin, 1e-12) << "trial " << trial;
+      EXPECT_LE(s, distance + 1e-12) << "trial " << trial;
+      worst_over = std::max(worst_over, s - distance);
+    }
+    const std::optional<derail::CylinderBoxContact> mine = closed_form(c);
+    if (!mine || !(mine->distance > 0)) continue;
+    ++apart;
+    EXPECT_NEAR(separation(mine->normal), mine->distance, 1e-9) << "trial " << trial;
+    worst_own = std::max(worst_own, std::abs(separation(mine->normal) - mine->distance));
+  }
+  std::printf("separation at most %.2g m above Bullet's distance over 32 000 directions; along the closed form's "
+              "own normal within %.2g m of its distance in %d cases apart\n",
+              worst_over, worst_own, apart);
+  EXPECT_GT(apart, 200);
+}
+
 // A sleeper's corner in a flange's rim, the cores overlapping 3 mm along
 // the corner's diagonal, the rim's normal there halfway between its end
 // face's and its side's: the vertex against the rim is a crease of the

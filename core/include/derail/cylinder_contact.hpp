@@ -76,6 +76,14 @@ std::optional<CylinderBoxContact> cylinder_prism_contact(const std::vector<Eigen
                                                          const Eigen::Vector3d& axis, double radius,
                                                          double half_height, double cylinder_margin);
 
+// How far a plane across `u` (a unit direction out of the box) holds the
+// cylinder beyond it and the box behind it, both rounded by their margins:
+// the cylinder's lowest point along u less the box's highest. Greater than
+// a gap, it proves the shapes at least that far apart.
+double cylinder_box_separation(const Eigen::Vector3d& box_core, double box_margin, const Eigen::Vector3d& u,
+                               const Eigen::Vector3d& centre, const Eigen::Vector3d& axis, double radius,
+                               double half_height, double cylinder_margin);
+
 // How far a plane across `u` (a unit direction across x, out of the
 // prism) holds the cylinder beyond it and the prism behind it, both
 // rounded by their margins: the cylinder's lowest point along u less the
