@@ -52,22 +52,34 @@ bool on_joined_end(const btCollisionObject* piece, const btVector3& local_point,
 // the world says cannot touch, is skipped: processing it would create no
 // manifold (a child's convex test that found the shapes apart keeps
 // none) and destroy none, so it would change nothing. A pair is processed
-// once before it is ever skipped, as before.
-bool skip_idle_pair(const btBroadphasePair& pair, const SeamlessDispatcher& d) {
+// once before it is ever skipped, as before. A pair skipped because it
+// cannot touch while it lasts is marked (in the pair's own spare field,
+// which Bullet's hashed pair cache carries along and never reads) and
+// skipped from then on without a look at its objects: left unprocessed,
+// its manifolds stay as empty as they were.
+constexpr int kIdleWhilePaired = 1;  // btBroadphasePair::m_internalTmpValue
+
+bool skip_idle_pair(btBroadphasePair& pair, const SeamlessDispatcher& d) {
   if (!pair.m_algorithm) return false;
+  if (pair.m_internalTmpValue == kIdleWhilePaired) return true;
   const btBroadphaseProxy* a = pair.m_pProxy0;
   const btBroadphaseProxy* b = pair.m_pProxy1;
   const auto* oa = static_cast<const btCollisionObject*>(a->m_clientObject);
   const auto* ob = static_cast<const btCollisionObject*>(b->m_clientObject);
+  using Reach = SeamlessDispatcher::Reach;
   const bool apart = !TestAabbAgainstAabb2(a->m_aabbMin, a->m_aabbMax, b->m_aabbMin, b->m_aabbMax);
-  if (!apart && !(d.cannot_touch && d.cannot_touch(oa, ob))) return false;
+  const Reach reach = d.reach ? d.reach(oa, ob) : Reach::may_touch;
+  if (!apart && reach == Reach::may_touch) return false;
   btManifoldArray& manifolds = d.idle_manifolds;
   manifolds.resize(0);
   pair.m_algorithm->getAllContactManifolds(manifolds);
-  if (!d.idle_when_empty) return manifolds.size() == 0;
-  for (int i = 0; i < manifolds.size(); ++i)
-    if (manifolds[i]->getNumContacts() > 0) return false;
-  return true;
+  bool idle = manifolds.size() == 0;
+  if (d.idle_when_empty) {
+    idle = true;
+    for (int i = 0; i < manifolds.size() && idle; ++i) idle = manifolds[i]->getNumContacts() == 0;
+  }
+  if (idle && reach == Reach::cannot_touch_while_paired) pair.m_internalTmpValue = kIdleWhilePaired;
+  return idle;
 }
 
 void near_callback(btBroadphasePair& pair, btCollisionDispatcher& dispatcher, const btDispatcherInfo& info) {

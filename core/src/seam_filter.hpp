@@ -10,7 +10,7 @@
 // `after_narrow_phase`, where the world adjusts the contacts of wheels just
 // handed over to Bullet (world_step.cpp), before the solver sees them.
 // It also skips the pairs that cannot change anything (see
-// skip_idle_compound_pair in seam_filter.cpp).
+// skip_idle_pair in seam_filter.cpp).
 #pragma once
 
 #include <array>
@@ -45,8 +45,12 @@ class SeamlessDispatcher : public btCollisionDispatcher {
   std::function<bool(const btCollisionObject*, const btCollisionObject*)> solver_ignores;
   // Pairs that cannot touch in the world's present state (a wheelset on
   // its rails and the track under the rail heads): skipped while they hold
-  // no manifold (skip_idle_pair in seam_filter.cpp).
-  std::function<bool(const btCollisionObject*, const btCollisionObject*)> cannot_touch;
+  // no manifold (skip_idle_pair in seam_filter.cpp). `while_paired`: the
+  // answer holds for as long as Bullet keeps the pair (the state it rests
+  // on changes only by taking a body out of the world and back, which
+  // makes its pairs anew), so the pair is not asked again.
+  enum class Reach { may_touch, cannot_touch, cannot_touch_while_paired };
+  std::function<Reach(const btCollisionObject*, const btCollisionObject*)> reach;
   // A pair idles while its manifolds hold no points, not only while it has
   // none (narrow_phase: closed_form, whose pairs hold a manifold from the
   // start; skipping an empty one changes no contact).

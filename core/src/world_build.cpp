@@ -742,7 +742,7 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   dispatcher->after_narrow_phase = [this] { absorb_handover_overlaps(); };
   crushing = s.simulation.impact_law == "crushing";
   if (crushing) dispatcher->solver_ignores = &World::Impl::impact_pair;
-  dispatcher->cannot_touch = [this](const btCollisionObject* a, const btCollisionObject* b) { return cannot_touch(a, b); };
+  dispatcher->reach = [this](const btCollisionObject* a, const btCollisionObject* b) { return reach(a, b); };
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<btSequentialImpulseConstraintSolver>();
   dynamics = std::make_unique<DerailDynamicsWorld>(dispatcher.get(), broadphase.get(),

@@ -542,7 +542,7 @@ struct World::Impl {
   // `stations`: its extent along the track; absent, its world x extent
   // (the same on a straight track). `top`: on a curved track, its highest
   // point above the rail-top plane in the track frame there (for
-  // cannot_touch; absent: it may reach any height).
+  // reach; absent: it may reach any height).
   void add_track_object(std::unique_ptr<TrackObject> obj, int grp,
                         std::optional<std::array<double, 2>> stations = std::nullopt,
                         std::optional<double> top = std::nullopt);
@@ -573,8 +573,8 @@ struct World::Impl {
   // Impacts (world_impact.cpp).
   static bool impact_pair(const btCollisionObject* a, const btCollisionObject* b);
   // A wheelset on its rails and an object wholly below its wheels' reach
-  // (world_step.cpp; SeamlessDispatcher::cannot_touch).
-  bool cannot_touch(const btCollisionObject* a, const btCollisionObject* b) const;
+  // cannot touch (world_step.cpp; SeamlessDispatcher::reach).
+  SeamlessDispatcher::Reach reach(const btCollisionObject* a, const btCollisionObject* b) const;
   ImpactTarget& add_impact_target(btCollisionObject& obj, const MaterialSpec& material, ObjectKind kind, int index,
                                   const std::string& name);
   void describe_contact_parts(int body, const std::vector<ScenePart>& parts);

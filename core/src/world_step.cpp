@@ -382,18 +382,27 @@ void World::Impl::check_state() const {
 // Clamps (top 100 mm below the rail top), sleepers and slab lie below it.
 constexpr double kRunningReach = 0.02;  // [m] below the flange tip's lowest running position
 
-bool World::Impl::cannot_touch(const btCollisionObject* a, const btCollisionObject* b) const {
+SeamlessDispatcher::Reach World::Impl::reach(const btCollisionObject* a, const btCollisionObject* b) const {
+  using Reach = SeamlessDispatcher::Reach;
   if (ObjectKind(a->getUserIndex()) != ObjectKind::wheelset) std::swap(a, b);
-  if (ObjectKind(a->getUserIndex()) != ObjectKind::wheelset) return false;
+  if (ObjectKind(a->getUserIndex()) != ObjectKind::wheelset) return Reach::may_touch;
   const std::array<bool, 2>& on = on_rail[size_t(a->getUserIndex2())];
-  if (!on[0] || !on[1]) return false;
+  if (!on[0] || !on[1]) return Reach::may_touch;
   // The other object's bounding box (the contact threshold included) lies
   // wholly below where a wheel standing on its rail head can reach: in
   // world z on a straight track, in the track frame's on a curve (its cant
   // lifts the outer clamps above the world's reach).
   const double reach = -contact->profile_depth() - kRunningReach;
-  if (!curved) return double(b->getBroadphaseHandle()->m_aabbMax.z()) < reach;
-  return b->getInternalType() == btCollisionObject::CO_COLLISION_OBJECT && static_cast<const TrackObject*>(b)->top < reach;
+  const bool below = curved ? b->getInternalType() == btCollisionObject::CO_COLLISION_OBJECT &&
+                                  static_cast<const TrackObject*>(b)->top < reach
+                            : double(b->getBroadphaseHandle()->m_aabbMax.z()) < reach;
+  if (!below) return Reach::may_touch;
+  // Held track objects never move, and a wheel leaving its rail is taken
+  // out of the world and put back (set_wheelset_mask), which ends its pairs.
+  const ObjectKind kind = ObjectKind(b->getUserIndex());
+  const bool fixed = b->isStaticObject() &&
+                     (kind == ObjectKind::slab || kind == ObjectKind::sleeper || kind == ObjectKind::fastener);
+  return fixed ? Reach::cannot_touch_while_paired : Reach::cannot_touch;
 }
 
 void World::Impl::set_wheelset_mask(int k) {
