@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <typeinfo>
 #include <unordered_map>
 #include <vector>
 
@@ -429,7 +430,27 @@ class LeanCompoundAlgorithm : public btCompoundCollisionAlgorithm {
  public:
   LeanCompoundAlgorithm(const btCollisionAlgorithmConstructionInfo& ci, const btCollisionObjectWrapper* a,
                         const btCollisionObjectWrapper* b, bool swapped, ChildrenCache* cache)
-      : btCompoundCollisionAlgorithm(ci, a, b, swapped), cache_(cache) {}
+      : btCompoundCollisionAlgorithm(ci, a, b, swapped), cache_(cache) {
+    count_live();
+  }
+
+  // Whether processing the pair now would do nothing: no child algorithm
+  // alive (so no manifold to refresh or free), and no child's box at the
+  // compound's pose meets the other object's broadphase box (its shape's
+  // box and the contact threshold, so it holds the box processing tests).
+  // Most of a derailed wheelset's pairs are so: its compound's box meets a
+  // sleeper's or a clamp's while none of its wheels' boxes does.
+  bool idle(const btBroadphasePair& pair) const {
+    if (live_ != 0 || !compound_object_ || gCompoundChildShapePairCallback) return false;
+    const auto* compound = static_cast<const btCompoundShape*>(compound_object_->getCollisionShape());
+    if (compound->getUpdateRevision() != m_compoundShapeRevision || leaves_revision_ != m_compoundShapeRevision)
+      return false;
+    const btBroadphaseProxy* other =
+        pair.m_pProxy0->m_clientObject == compound_object_ ? pair.m_pProxy1 : pair.m_pProxy0;
+    for (const CompoundChildren::Child& c : children_->of(*compound, compound_object_->getWorldTransform()))
+      if (TestAabbAgainstAabb2(c.lo, c.hi, other->m_aabbMin, other->m_aabbMax)) return false;
+    return true;
+  }
 
   void processCollision(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
                         const btDispatcherInfo& info, btManifoldResult* result) override {
@@ -457,8 +478,7 @@ class LeanCompoundAlgorithm : public btCompoundCollisionAlgorithm {
     }
 
     const btTransform& compound_world = compound_wrap->getWorldTransform();
-    const std::vector<CompoundChildren::Child>& children =
-        (*cache_)[compound_wrap->getCollisionObject()].of(*compound, compound_world);
+    const std::vector<CompoundChildren::Child>& children = children_->of(*compound, compound_world);
     const btTransform& other_world = other_wrap->getWorldTransform();
     if (!other_known_ || !same_transform(other_pose_, other_world)) {
       other_wrap->getCollisionShape()->getAabb(other_world, other_lo_, other_hi_);
@@ -483,9 +503,11 @@ class LeanCompoundAlgorithm : public btCompoundCollisionAlgorithm {
       if (compound_wrap->m_preTransform) pre = pre * (*compound_wrap->m_preTransform);
       const btCollisionObjectWrapper child_wrap(compound_wrap, shape, compound_wrap->getCollisionObject(), c.world, pre,
                                                 -1, i);
-      if (!m_childCollisionAlgorithms[i])
+      if (!m_childCollisionAlgorithms[i]) {
         m_childCollisionAlgorithms[i] =
             m_dispatcher->findAlgorithm(&child_wrap, other_wrap, m_sharedManifold, BT_CONTACT_POINT_ALGORITHMS);
+        ++live_;
+      }
       const bool first = result->getBody0Internal() == compound_wrap->getCollisionObject();
       const btCollisionObjectWrapper* kept = first ? result->getBody0Wrap() : result->getBody1Wrap();
       if (first) {
@@ -508,6 +530,7 @@ class LeanCompoundAlgorithm : public btCompoundCollisionAlgorithm {
       m_childCollisionAlgorithms[i]->~btCollisionAlgorithm();
       m_dispatcher->freeCollisionAlgorithm(m_childCollisionAlgorithms[i]);
       m_childCollisionAlgorithms[i] = nullptr;
+      --live_;
     }
   }
 
@@ -517,6 +540,9 @@ class LeanCompoundAlgorithm : public btCompoundCollisionAlgorithm {
   void bullets_own(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
                    const btDispatcherInfo& info, btManifoldResult* result, const btCompoundShape* compound) {
     btCompoundCollisionAlgorithm::processCollision(body0, body1, info, result);
+    count_live();
+    compound_object_ = (m_isSwapped ? body1 : body0)->getCollisionObject();
+    children_ = &(*cache_)[compound_object_];  // a map's elements stay put
     leaves_.clear();
     if (const btDbvt* tree = compound->getDynamicAabbTree(); tree && tree->m_root) {
       std::vector<const btDbvtNode*> stack{tree->m_root};
@@ -534,7 +560,15 @@ class LeanCompoundAlgorithm : public btCompoundCollisionAlgorithm {
     leaves_revision_ = m_compoundShapeRevision;
   }
 
+  void count_live() {
+    live_ = 0;
+    for (int i = 0; i < m_childCollisionAlgorithms.size(); ++i) live_ += m_childCollisionAlgorithms[i] ? 1 : 0;
+  }
+
   ChildrenCache* cache_;
+  const btCollisionObject* compound_object_ = nullptr;  // known from the first call (Bullet's own)
+  CompoundChildren* children_ = nullptr;                // its entry in cache_
+  int live_ = 0;                                        // child algorithms alive
   btManifoldArray manifolds_;
   std::vector<const btDbvtNode*> leaves_;
   int leaves_revision_ = -1;
@@ -569,6 +603,11 @@ CollisionCull::CollisionCull() : impl_(std::make_unique<Impl>()) {
 }
 
 CollisionCull::~CollisionCull() = default;
+
+bool CollisionCull::compound_idle(const btBroadphasePair& pair) {
+  const btCollisionAlgorithm* a = pair.m_algorithm;
+  return a && typeid(*a) == typeid(LeanCompoundAlgorithm) && static_cast<const LeanCompoundAlgorithm*>(a)->idle(pair);
+}
 
 void CollisionCull::install(btCollisionDispatcher& dispatcher, bool closed_form, bool lean_compound) {
   const int pool_element = dispatcher.getCollisionConfiguration()->getCollisionAlgorithmPool()->getElementSize();

@@ -22,6 +22,7 @@
 #include "derail/cylinder_cull.hpp"
 
 class btCollisionDispatcher;
+struct btBroadphasePair;
 
 namespace derail {
 
@@ -44,6 +45,13 @@ class CollisionCull {
   // same bit for bit (`lean_compound`; false only to test that). Call
   // before any collision object exists.
   void install(btCollisionDispatcher& dispatcher, bool closed_form, bool lean_compound = true);
+
+  // Whether processing a pair would do nothing: its algorithm is the lean
+  // compound one, with no child algorithm alive and no child's box at the
+  // compound's pose meeting the other object's broadphase box. Processing
+  // such a pair creates, refreshes and frees nothing, so skipping it
+  // changes no contact (SeamlessDispatcher::nothing_to_do).
+  static bool compound_idle(const btBroadphasePair& pair);
 
  private:
   struct Impl;

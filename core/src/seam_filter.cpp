@@ -83,8 +83,9 @@ bool skip_idle_pair(btBroadphasePair& pair, const SeamlessDispatcher& d) {
 }
 
 void near_callback(btBroadphasePair& pair, btCollisionDispatcher& dispatcher, const btDispatcherInfo& info) {
-  if (!skip_idle_pair(pair, static_cast<const SeamlessDispatcher&>(dispatcher)))
-    btCollisionDispatcher::defaultNearCallback(pair, dispatcher, info);
+  const auto& d = static_cast<const SeamlessDispatcher&>(dispatcher);
+  if (skip_idle_pair(pair, d) || (d.nothing_to_do && d.nothing_to_do(pair))) return;
+  btCollisionDispatcher::defaultNearCallback(pair, dispatcher, info);
 }
 
 }  // namespace

@@ -51,6 +51,9 @@ class SeamlessDispatcher : public btCollisionDispatcher {
   // makes its pairs anew), so the pair is not asked again.
   enum class Reach { may_touch, cannot_touch, cannot_touch_while_paired };
   std::function<Reach(const btCollisionObject*, const btCollisionObject*)> reach;
+  // A pair that the world's algorithms say processing would not change
+  // (CollisionCull::compound_idle): skipped after the idle test above.
+  bool (*nothing_to_do)(const btBroadphasePair&) = nullptr;
   // A pair idles while its manifolds hold no points, not only while it has
   // none (narrow_phase: closed_form, whose pairs hold a manifold from the
   // start; skipping an empty one changes no contact).

@@ -738,6 +738,7 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   collision_config = std::make_unique<btDefaultCollisionConfiguration>(pools);
   dispatcher = std::make_unique<SeamlessDispatcher>(collision_config.get());
   cull.install(*dispatcher, s.simulation.narrow_phase == "closed_form");
+  dispatcher->nothing_to_do = &CollisionCull::compound_idle;
   dispatcher->idle_when_empty = s.simulation.narrow_phase == "closed_form";
   dispatcher->after_narrow_phase = [this] { absorb_handover_overlaps(); };
   crushing = s.simulation.impact_law == "crushing";

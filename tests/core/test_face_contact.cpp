@@ -27,6 +27,7 @@
 #include "derail/cylinder_contact.hpp"
 #include "derail/world.hpp"
 #include "test_bullet_gjk.hpp"
+#include "test_manifolds.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -456,28 +457,6 @@ btMatrix3x3 basis_of(const Eigen::Matrix3d& r) {
   return basis;
 }
 
-// Whether two dispatchers hold the same manifolds in the same order, with
-// the same points bit for bit (distance, point on B, the child index of a
-// compound); counts their points into `points`.
-::testing::AssertionResult same_manifolds(const btCollisionDispatcher& a, const btCollisionDispatcher& b, int* points) {
-  if (a.getNumManifolds() != b.getNumManifolds())
-    return ::testing::AssertionFailure() << a.getNumManifolds() << " against " << b.getNumManifolds() << " manifolds";
-  for (int m = 0; m < a.getNumManifolds(); ++m) {
-    const btPersistentManifold* p = a.getManifoldByIndexInternal(m);
-    const btPersistentManifold* c = b.getManifoldByIndexInternal(m);
-    if (p->getNumContacts() != c->getNumContacts())
-      return ::testing::AssertionFailure() << "manifold " << m << ": " << p->getNumContacts() << " against "
-                                           << c->getNumContacts() << " points";
-    *points += p->getNumContacts();
-    for (int k = 0; k < p->getNumContacts(); ++k) {
-      const btManifoldPoint &x = p->getContactPoint(k), &y = c->getContactPoint(k);
-      if (x.getDistance() != y.getDistance() || x.m_positionWorldOnB != y.m_positionWorldOnB || x.m_index1 != y.m_index1)
-        return ::testing::AssertionFailure() << "manifold " << m << ", point " << k << " differs";
-    }
-  }
-  return ::testing::AssertionSuccess();
-}
-
 // The rejection test in front of GJK changes nothing: a flange wandering
 // about a rail head's hull (5 m of a rounded head, as world_build.cpp
 // makes it) for 4000 steps gives the same manifold points, step by step
@@ -527,7 +506,7 @@ TEST(FaceContact, TheCullChangesNoContactOnARailHead) {
       scene->world.performDiscreteCollisionDetection();
     }
     int points = 0;
-    ASSERT_TRUE(same_manifolds(plain.dispatcher, culled.dispatcher, &points)) << "step " << step;
+    ASSERT_TRUE(derail::test::same_manifolds(plain.dispatcher, culled.dispatcher, &points)) << "step " << step;
     touching += points > 0;
   }
   // The flange met the head often, and left it often.
@@ -612,7 +591,7 @@ TEST(FaceContact, TheLeanCompoundAlgorithmIsBulletsBitForBit) {
       scene->body.setWorldTransform(btTransform(basis_of(rotation(yaw, roll, pitch)), bt(at)));
       scene->world.performDiscreteCollisionDetection();
     }
-    ASSERT_TRUE(same_manifolds(plain.dispatcher, lean.dispatcher, &points)) << "step " << step;
+    ASSERT_TRUE(derail::test::same_manifolds(plain.dispatcher, lean.dispatcher, &points)) << "step " << step;
     changes += plain.dispatcher.getNumManifolds() != previous;
     previous = plain.dispatcher.getNumManifolds();
   }
