@@ -308,8 +308,9 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
     const bool a_is_cylinder = a->getCollisionShape()->getShapeType() == CYLINDER_SHAPE_PROXYTYPE;
     const btCollisionObjectWrapper* cyl = a_is_cylinder ? a : b;
     const btCollisionObjectWrapper* other = a_is_cylinder ? b : a;
-    // A rail head's prism in closed form needs no hull test: its own
-    // answer there is as exact, and cheaper.
+    // First the plane across the closed form's last normal, the cheapest
+    // proof. A rail head's prism in closed form needs no hull test: its
+    // own answer there is as exact, and cheaper.
     if ((last_normal_ && plane_apart(cyl, other, prism_, *last_normal_, gap)) || apart(cyl, other, gap) ||
         (getManifold() && !prism_ && hull_apart(cyl, other, gap, separating_axis_))) {
       // What Bullet does when GJK finds the shapes apart: drop the old points.

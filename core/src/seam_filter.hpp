@@ -45,10 +45,11 @@ class SeamlessDispatcher : public btCollisionDispatcher {
   std::function<bool(const btCollisionObject*, const btCollisionObject*)> solver_ignores;
   // Pairs that cannot touch in the world's present state (a wheelset on
   // its rails and the track under the rail heads): skipped while they hold
-  // no manifold (skip_idle_pair in seam_filter.cpp). `while_paired`: the
-  // answer holds for as long as Bullet keeps the pair (the state it rests
-  // on changes only by taking a body out of the world and back, which
-  // makes its pairs anew), so the pair is not asked again.
+  // no manifold (skip_idle_pair in seam_filter.cpp). With
+  // `cannot_touch_while_paired` the answer holds for as long as Bullet
+  // keeps the pair (the state it rests on changes only by taking a body out
+  // of the world and back, which makes its pairs anew), so the pair is not
+  // asked again.
   enum class Reach { may_touch, cannot_touch, cannot_touch_while_paired };
   std::function<Reach(const btCollisionObject*, const btCollisionObject*)> reach;
   // A pair that the world's algorithms say processing would not change
