@@ -7,6 +7,7 @@
 #include <optional>
 #include <typeinfo>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "derail/cylinder_contact.hpp"
@@ -169,7 +170,7 @@ bool hull_apart(const btCollisionObjectWrapper* cyl, const btCollisionObjectWrap
 // rail head (the same points at both ends): the convex polygon of its
 // points across x, counter-clockwise in (y, z), and its half length.
 struct Prism {
-  std::vector<Eigen::Vector2d> polygon;
+  ConvexPolygon polygon;
   double half_length = 0;
 };
 
@@ -193,9 +194,7 @@ std::optional<Prism> prism_of(const btConvexHullShape& hull) {
   auto turn = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
   };
-  Prism prism;
-  prism.half_length = half_length;
-  std::vector<Eigen::Vector2d>& h = prism.polygon;
+  std::vector<Eigen::Vector2d> h;
   for (int pass = 0; pass < 2; ++pass) {
     const std::size_t floor = h.size();
     for (std::size_t k = 0; k < pts.size(); ++k) {
@@ -206,7 +205,7 @@ std::optional<Prism> prism_of(const btConvexHullShape& hull) {
     h.pop_back();  // the chain's last point starts the other chain
   }
   if (h.size() < 3) return std::nullopt;
-  return prism;
+  return Prism{ConvexPolygon(std::move(h)), half_length};
 }
 
 // The contact of a cylinder on a box, or on a rail head's prism, in closed

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -556,12 +557,22 @@ std::optional<Eigen::Vector2d> rim_point_nearest_line(const RimAcrossLine& rim) 
 
 }  // namespace
 
-std::optional<CylinderBoxContact> cylinder_prism_contact(const std::vector<Eigen::Vector2d>& polygon,
-                                                         double half_length, std::array<bool, 2> joined,
+ConvexPolygon::ConvexPolygon(std::vector<Eigen::Vector2d> counter_clockwise) : points(std::move(counter_clockwise)) {
+  const std::size_t n = points.size();
+  normals.resize(n);
+  for (std::size_t e = 0; e < n; ++e) {
+    const Eigen::Vector2d t = points[(e + 1) % n] - points[e];
+    normals[e] = Eigen::Vector2d(t.y(), -t.x()).normalized();  // outward: the polygon runs counter-clockwise
+  }
+}
+
+std::optional<CylinderBoxContact> cylinder_prism_contact(const ConvexPolygon& shape, double half_length,
+                                                         std::array<bool, 2> joined,
                                                          double prism_margin, const Eigen::Vector3d& centre,
                                                          const Eigen::Vector3d& axis, double radius,
                                                          double half_height, double cylinder_margin) {
   using Feature = CylinderBoxContact::Feature;
+  const std::vector<Eigen::Vector2d>& polygon = shape.points;
   const int n = int(polygon.size());
   if (n < 3) return std::nullopt;
   // The contact from the cylinder core's point `k`, the cores' signed
@@ -585,12 +596,9 @@ std::optional<CylinderBoxContact> cylinder_prism_contact(const std::vector<Eigen
   int best = -1;
   double beyond = -INFINITY;
   Eigen::Vector2d best_normal = Eigen::Vector2d::Zero();
-  auto edge_normal = [&](int e) {
-    const Eigen::Vector2d t = polygon[size_t((e + 1) % n)] - polygon[size_t(e)];
-    return Eigen::Vector2d(t.y(), -t.x()).normalized();  // outward: the polygon runs counter-clockwise
-  };
+  auto edge_normal = [&](int e) -> const Eigen::Vector2d& { return shape.normals[size_t(e)]; };
   for (int e = 0; e < n; ++e) {
-    const Eigen::Vector2d u = edge_normal(e);
+    const Eigen::Vector2d& u = edge_normal(e);
     const double s = cylinder_lowest(across_x(u), centre, axis, radius, half_height) - u.dot(polygon[size_t(e)]);
     if (s > beyond) beyond = s, best = e, best_normal = u;
   }
@@ -693,13 +701,13 @@ double cylinder_box_separation(const Eigen::Vector3d& box_core, double box_margi
          (box_highest(u, box_core) + box_margin);
 }
 
-double cylinder_prism_separation(const std::vector<Eigen::Vector2d>& polygon, double prism_margin,
+double cylinder_prism_separation(const ConvexPolygon& polygon, double prism_margin,
                                  const Eigen::Vector2d& u, const Eigen::Vector3d& centre,
                                  const Eigen::Vector3d& axis, double radius, double half_height,
                                  double cylinder_margin) {
   int at = 0;
   return cylinder_lowest(across_x(u), centre, axis, radius, half_height) - cylinder_margin -
-         (polygon_highest(polygon, u, &at) + prism_margin);
+         (polygon_highest(polygon.points, u, &at) + prism_margin);
 }
 
 std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& box_core, double box_margin,

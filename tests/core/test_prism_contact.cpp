@@ -75,8 +75,9 @@ bool bullet_contact(const std::vector<Eigen::Vector2d>& polygon, const Case& c, 
 }
 
 std::optional<derail::CylinderBoxContact> closed_form(const std::vector<Eigen::Vector2d>& polygon, const Case& c) {
-  return derail::cylinder_prism_contact(polygon, kHalfLength, {false, false}, kHeadMargin, c.origin, c.axis(),
-                                        c.radius - kCylinderMargin, c.half_height - kCylinderMargin, kCylinderMargin);
+  return derail::cylinder_prism_contact(derail::ConvexPolygon(polygon), kHalfLength, {false, false}, kHeadMargin,
+                                        c.origin, c.axis(), c.radius - kCylinderMargin,
+                                        c.half_height - kCylinderMargin, kCylinderMargin);
 }
 
 // The cores' separation across the unit direction u = (0, d): the least of
@@ -250,9 +251,9 @@ TEST(PrismContact, AJoinedEndPassesTheContactToTheNextPiece) {
     Case in_b = c;
     in_b.origin.x() -= 2 * kHalfLength;
     auto on = [&](const Case& k, std::array<bool, 2> joined) {
-      return derail::cylinder_prism_contact(polygon, kHalfLength, joined, kHeadMargin, k.origin, k.axis(),
-                                            k.radius - kCylinderMargin, k.half_height - kCylinderMargin,
-                                            kCylinderMargin);
+      return derail::cylinder_prism_contact(derail::ConvexPolygon(polygon), kHalfLength, joined, kHeadMargin,
+                                            k.origin, k.axis(), k.radius - kCylinderMargin,
+                                            k.half_height - kCylinderMargin, kCylinderMargin);
     };
     const auto a = on(c, {false, true}), b = on(in_b, {true, false});
     if (!a || !b) continue;
@@ -325,8 +326,9 @@ TEST(PrismContact, ARailHeadsHullGoesThroughTheClosedForm) {
   // The closed form on the shape's own core (setMargin rounds the core's
   // extents), the hull's points as its polygon.
   const btVector3 core = wheel.getHalfExtentsWithoutMargin();
-  const auto expected = derail::cylinder_prism_contact(polygon, kHalfLength, {false, false}, kHeadMargin, rim->origin,
-                                                       rim->axis(), core.x(), core.y(), kCylinderMargin);
+  const auto expected = derail::cylinder_prism_contact(derail::ConvexPolygon(polygon), kHalfLength, {false, false},
+                                                       kHeadMargin, rim->origin, rim->axis(), core.x(), core.y(),
+                                                       kCylinderMargin);
   ASSERT_TRUE(expected);
   EXPECT_NEAR(m->getContactPoint(0).getDistance(), expected->distance, 1e-12);  // the refresh recomputes it
   double gjk = 0;
@@ -354,7 +356,7 @@ TEST(PrismContact, ASeparationAcrossAnyDirectionBoundsTheDistance) {
     const Case c = random_case(polygon, rng);
     const double brute = brute_signed_distance(polygon, c) - kCylinderMargin - kHeadMargin;
     auto separation = [&](const Eigen::Vector2d& u) {
-      return derail::cylinder_prism_separation(polygon, kHeadMargin, u, c.origin, c.axis(),
+      return derail::cylinder_prism_separation(derail::ConvexPolygon(polygon), kHeadMargin, u, c.origin, c.axis(),
                                                c.radius - kCylinderMargin, c.half_height - kCylinderMargin,
                                                kCylinderMargin);
     };

@@ -48,6 +48,15 @@ std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& bo
                                                        const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
                                                        double radius, double half_height, double cylinder_margin);
 
+// A convex polygon in a plane, counter-clockwise, with each edge's outward
+// unit normal (normals[e]: of the edge from points[e] to points[e + 1]),
+// found once per shape for the closed form below.
+struct ConvexPolygon {
+  std::vector<Eigen::Vector2d> points, normals;
+  ConvexPolygon() = default;
+  explicit ConvexPolygon(std::vector<Eigen::Vector2d> counter_clockwise);
+};
+
 // A cylinder's contact on a prism: a convex polygon across x (a rail head's
 // contour, in (y, z), counter-clockwise, its core: the hull's points)
 // extruded over |x| <= half_length, rounded by `prism_margin`; the
@@ -70,8 +79,7 @@ std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& bo
 // piece has no contact). Otherwise nullopt: GJK decides. Feature: face (a
 // polygon edge), edge (the side on a vertex's line), rim_on_edge (a rim on
 // a vertex's line).
-std::optional<CylinderBoxContact> cylinder_prism_contact(const std::vector<Eigen::Vector2d>& polygon,
-                                                         double half_length, std::array<bool, 2> joined,
+std::optional<CylinderBoxContact> cylinder_prism_contact(const ConvexPolygon& polygon, double half_length, std::array<bool, 2> joined,
                                                          double prism_margin, const Eigen::Vector3d& centre,
                                                          const Eigen::Vector3d& axis, double radius,
                                                          double half_height, double cylinder_margin);
@@ -90,7 +98,7 @@ double cylinder_box_separation(const Eigen::Vector3d& box_core, double box_margi
 // polygon's highest. Greater than a gap, it proves the shapes at least that
 // far apart; the prism's length does not matter (the plane bounds it
 // whole).
-double cylinder_prism_separation(const std::vector<Eigen::Vector2d>& polygon, double prism_margin,
+double cylinder_prism_separation(const ConvexPolygon& polygon, double prism_margin,
                                  const Eigen::Vector2d& u, const Eigen::Vector3d& centre,
                                  const Eigen::Vector3d& axis, double radius, double half_height,
                                  double cylinder_margin);
