@@ -392,10 +392,10 @@ SeamlessDispatcher::Reach World::Impl::reach(const btCollisionObject* a, const b
   // wholly below where a wheel standing on its rail head can reach: in
   // world z on a straight track, in the track frame's on a curve (its cant
   // lifts the outer clamps above the world's reach).
-  const double reach = -contact->profile_depth() - kRunningReach;
+  const double lowest_reach = -contact->profile_depth() - kRunningReach;
   const bool below = curved ? b->getInternalType() == btCollisionObject::CO_COLLISION_OBJECT &&
-                                  static_cast<const TrackObject*>(b)->top < reach
-                            : double(b->getBroadphaseHandle()->m_aabbMax.z()) < reach;
+                                  static_cast<const TrackObject*>(b)->top < lowest_reach
+                            : double(b->getBroadphaseHandle()->m_aabbMax.z()) < lowest_reach;
   if (!below) return Reach::may_touch;
   // Held track objects never move, and a wheel leaving its rail is taken
   // out of the world and put back (set_wheelset_mask), which ends its pairs.

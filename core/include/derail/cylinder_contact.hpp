@@ -79,7 +79,8 @@ struct ConvexPolygon {
 // piece has no contact). Otherwise nullopt: GJK decides. Feature: face (a
 // polygon edge), edge (the side on a vertex's line), rim_on_edge (a rim on
 // a vertex's line).
-std::optional<CylinderBoxContact> cylinder_prism_contact(const ConvexPolygon& polygon, double half_length, std::array<bool, 2> joined,
+std::optional<CylinderBoxContact> cylinder_prism_contact(const ConvexPolygon& polygon, double half_length,
+                                                         std::array<bool, 2> joined,
                                                          double prism_margin, const Eigen::Vector3d& centre,
                                                          const Eigen::Vector3d& axis, double radius,
                                                          double half_height, double cylinder_margin);
