@@ -87,19 +87,26 @@ std::array<Eigen::Vector3d, 2> across_axis(const Eigen::Vector3d& axis) {
 
 // A rim seen across an edge's line: its point at angle x, rim_centre +
 // r (cos x u + sin x v), lies a0 + cos x pu + sin x pv from the line,
-// across it (the components along the edge dropped).
+// across it: in the edge's two axes across (i, j); along the edge (k) it
+// is nothing. (Kept in the plane, not as 3-vectors with a zero: the sums
+// are the same to the bit, since adding an exact zero changes nothing.)
 struct RimAcrossLine {
-  Eigen::Vector3d a0, pu, pv;
-  Eigen::Vector3d offset(const Eigen::Vector2d& cs) const { return a0 + cs.x() * pu + cs.y() * pv; }
+  int k, i, j;
+  Eigen::Vector2d a0, pu, pv;
+  Eigen::Vector2d offset(const Eigen::Vector2d& cs) const { return a0 + cs.x() * pu + cs.y() * pv; }
+  // The offset as a direction in the box's frame.
+  Eigen::Vector3d offset_3d(const Eigen::Vector2d& cs) const {
+    const Eigen::Vector2d o = offset(cs);
+    Eigen::Vector3d v;
+    v[k] = 0, v[i] = o.x(), v[j] = o.y();
+    return v;
+  }
 };
 
 RimAcrossLine rim_across_line(const Edge& edge, const Eigen::Vector3d& rim_centre, double radius,
                               const std::array<Eigen::Vector3d, 2>& uv) {
-  auto across = [k = edge.k](Eigen::Vector3d x) {
-    x[k] = 0;
-    return x;
-  };
-  return {across(rim_centre - edge.mid), across(radius * uv[0]), across(radius * uv[1])};
+  auto across = [&edge](const Eigen::Vector3d& x) { return Eigen::Vector2d(x[edge.i], x[edge.j]); };
+  return {edge.k, edge.i, edge.j, across(rim_centre - edge.mid), across(radius * uv[0]), across(radius * uv[1])};
 }
 
 // The rim's point nearest the line, as (cos x, sin x): the squared distance
@@ -118,8 +125,8 @@ std::optional<Eigen::Vector2d> rim_nearest_line(const RimAcrossLine& rim) {
   for (const Eigen::Vector2d& cs : kStarts)
     if (const double f = rim.offset(cs).squaredNorm(); f < least) least = f, angle = cs;
   for (int iteration = 0; iteration < 12; ++iteration) {
-    const Eigen::Vector3d w = rim.offset(angle);
-    const Eigen::Vector3d dw = -angle.y() * rim.pu + angle.x() * rim.pv;
+    const Eigen::Vector2d w = rim.offset(angle);
+    const Eigen::Vector2d dw = -angle.y() * rim.pu + angle.x() * rim.pv;
     const double g = w.dot(dw);
     const double dg = dw.dot(dw) - w.dot(angle.x() * rim.pu + angle.y() * rim.pv);
     if (!(dg > 0)) return std::nullopt;
@@ -445,7 +452,7 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
     const double end = (edge.mid - centre).dot(axis) >= 0 ? 1.0 : -1.0;
     const RimAcrossLine rim = rim_across_line(edge, centre + end * half_height * axis, radius, uv);
     if (const std::optional<Eigen::Vector2d> cs = rim_nearest_line(rim))
-      consider(-rim.offset(*cs), CylinderBoxContact::Feature::rim_on_edge);
+      consider(-rim.offset_3d(*cs), CylinderBoxContact::Feature::rim_on_edge);
   }
   for (int k = 0; k < 3; ++k)
     for (int signs = 0; signs < 4; ++signs) {
@@ -458,7 +465,7 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
         if (!edge_near_rim(edge, box_core, rim_centre, axis, radius, depth)) continue;
         const RimAcrossLine rim = rim_across_line(edge, rim_centre, radius, uv);
         rim_line_stationary(rim, depth, [&](const Eigen::Vector2d& cs) {
-          consider(-rim.offset(cs), CylinderBoxContact::Feature::rim_on_edge);
+          consider(-rim.offset_3d(cs), CylinderBoxContact::Feature::rim_on_edge);
         });
       }
     }
