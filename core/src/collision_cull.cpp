@@ -208,6 +208,22 @@ std::optional<Prism> prism_of(const btConvexHullShape& hull) {
   return Prism{ConvexPolygon(std::move(h)), half_length};
 }
 
+// A cylinder shape's core posed in the other shape's frame, as the closed
+// forms take it.
+struct CylinderCore {
+  Eigen::Vector3d centre, axis;
+  double radius, half_height, margin;
+};
+CylinderCore cylinder_in(const btCollisionObjectWrapper* cyl, const btCollisionObjectWrapper* other) {
+  const auto* cs = static_cast<const btCylinderShape*>(cyl->getCollisionShape());
+  const int up = cs->getUpAxis();
+  const btVector3& core = cs->getHalfExtentsWithoutMargin();
+  const btTransform rel = other->getWorldTransform().inverseTimes(cyl->getWorldTransform());
+  const btVector3 axis = rel.getBasis().getColumn(up);
+  return {Eigen::Vector3d(rel.getOrigin().x(), rel.getOrigin().y(), rel.getOrigin().z()),
+          Eigen::Vector3d(axis.x(), axis.y(), axis.z()), core[(up + 1) % 3], core[up], cs->getMargin()};
+}
+
 // The contact of a cylinder on a box, or on a rail head's prism, in closed
 // form (cylinder_box_contact, cylinder_prism_contact), given to the pair's
 // manifold as GJK's would be: the point within Bullet's distance threshold
@@ -221,27 +237,21 @@ bool add_closed_form_contact(const btCollisionObjectWrapper* a, const btCollisio
   const btCollisionObjectWrapper* other = a_is_cylinder ? b : a;
   const int type = other->getCollisionShape()->getShapeType();
   if (type != BOX_SHAPE_PROXYTYPE && !(type == CONVEX_HULL_SHAPE_PROXYTYPE && prism)) return false;
-  const auto* cs = static_cast<const btCylinderShape*>(cyl->getCollisionShape());
   const double other_margin = other->getCollisionShape()->getMargin();
-  const int up = cs->getUpAxis();
-  const btVector3& core = cs->getHalfExtentsWithoutMargin();
-  const btTransform rel = other->getWorldTransform().inverseTimes(cyl->getWorldTransform());
-  const btVector3 axis = rel.getBasis().getColumn(up);
-  const Eigen::Vector3d centre(rel.getOrigin().x(), rel.getOrigin().y(), rel.getOrigin().z());
-  const Eigen::Vector3d axis_e(axis.x(), axis.y(), axis.z());
+  const CylinderCore k = cylinder_in(cyl, other);
   std::optional<CylinderBoxContact> c;
   if (type == BOX_SHAPE_PROXYTYPE) {
     const btVector3& box_core = static_cast<const btBoxShape*>(other->getCollisionShape())->getHalfExtentsWithoutMargin();
-    c = cylinder_box_contact(Eigen::Vector3d(box_core.x(), box_core.y(), box_core.z()), other_margin, centre, axis_e,
-                             core[(up + 1) % 3], core[up], cs->getMargin());
+    c = cylinder_box_contact(Eigen::Vector3d(box_core.x(), box_core.y(), box_core.z()), other_margin, k.centre, k.axis,
+                             k.radius, k.half_height, k.margin);
   } else {
     c = cylinder_prism_contact(prism->polygon, prism->half_length, ends_joined(*other->getCollisionObject()),
-                               other_margin, centre, axis_e, core[(up + 1) % 3], core[up], cs->getMargin());
+                               other_margin, k.centre, k.axis, k.radius, k.half_height, k.margin);
   }
   if (c && std::isfinite(c->distance)) last_normal = c->normal;
   if (!c) return false;
   result->setPersistentManifold(manifold);
-  const double threshold = cs->getMargin() + other_margin + manifold->getContactBreakingThreshold() +
+  const double threshold = k.margin + other_margin + manifold->getContactBreakingThreshold() +
                            result->m_closestPointDistanceThreshold;
   if (c->distance < threshold) {  // (a rail head's point beyond a joined end is +infinity away: the next piece's)
     const btTransform& to_world = other->getWorldTransform();
@@ -263,20 +273,14 @@ bool add_closed_form_contact(const btCollisionObjectWrapper* a, const btCollisio
 // sleeper.
 bool plane_apart(const btCollisionObjectWrapper* cyl, const btCollisionObjectWrapper* other, const Prism* prism,
                  const Eigen::Vector3d& u, double gap) {
-  const auto* cs = static_cast<const btCylinderShape*>(cyl->getCollisionShape());
-  const int up = cs->getUpAxis();
-  const btVector3& core = cs->getHalfExtentsWithoutMargin();
-  const btTransform rel = other->getWorldTransform().inverseTimes(cyl->getWorldTransform());
-  const btVector3 a = rel.getBasis().getColumn(up);
-  const Eigen::Vector3d centre(rel.getOrigin().x(), rel.getOrigin().y(), rel.getOrigin().z());
-  const Eigen::Vector3d axis(a.x(), a.y(), a.z());
+  const CylinderCore k = cylinder_in(cyl, other);
   const double margin = other->getCollisionShape()->getMargin();
   if (prism)
-    return cylinder_prism_separation(prism->polygon, margin, {u.y(), u.z()}, centre, axis, core[(up + 1) % 3],
-                                     core[up], cs->getMargin()) > gap;
+    return cylinder_prism_separation(prism->polygon, margin, {u.y(), u.z()}, k.centre, k.axis, k.radius,
+                                     k.half_height, k.margin) > gap;
   const btVector3& box = static_cast<const btBoxShape*>(other->getCollisionShape())->getHalfExtentsWithoutMargin();
-  return cylinder_box_separation(Eigen::Vector3d(box.x(), box.y(), box.z()), margin, u, centre, axis,
-                                 core[(up + 1) % 3], core[up], cs->getMargin()) > gap;
+  return cylinder_box_separation(Eigen::Vector3d(box.x(), box.y(), box.z()), margin, u, k.centre, k.axis, k.radius,
+                                 k.half_height, k.margin) > gap;
 }
 
 class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
