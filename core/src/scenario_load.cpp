@@ -346,6 +346,7 @@ void serialize(A& a, SimulationSpec& x) {
   a.integer("solver_iterations", x.solver_iterations);
   a.string("impact_law", x.impact_law);
   a.string("narrow_phase", x.narrow_phase);
+  a.string("track_pairs", x.track_pairs);
 }
 
 template <class A>
@@ -1403,6 +1404,9 @@ void validate_derailment(const Scenario& s, const Validator& v, double vehicle_f
   if (s.simulation.narrow_phase != "gjk" && s.simulation.narrow_phase != "closed_form")
     v.fail_at("simulation.narrow_phase",
               "'" + s.simulation.narrow_phase + "' is not a narrow phase (expected gjk or closed_form)");
+  if (s.simulation.track_pairs != "broadphase" && s.simulation.track_pairs != "station")
+    v.fail_at("simulation.track_pairs",
+              "'" + s.simulation.track_pairs + "' is not a way to find track pairs (expected broadphase or station)");
   v.positive("track.sleepers.mass", tr.sleepers.mass, dim::mass);
   for (const auto& [m, ms] : {std::pair{"concrete", &s.materials.concrete},
                                std::pair{"slab_concrete", &s.materials.slab_concrete},

@@ -105,6 +105,7 @@ std::array<bool, 2> ends_joined(const btCollisionObject& piece) {
 void SeamlessDispatcher::dispatchAllCollisionPairs(btOverlappingPairCache* pairs, const btDispatcherInfo& info,
                                                    btDispatcher* dispatcher) {
   btCollisionDispatcher::dispatchAllCollisionPairs(pairs, info, dispatcher);
+  if (own_pairs) own_pairs(info);
   for (int i = 0; i < getNumManifolds(); ++i) {
     btPersistentManifold* m = getManifoldByIndexInternal(i);
     const bool box0 = joined_ends(m->getBody0()) != 0, box1 = joined_ends(m->getBody1()) != 0;

@@ -40,6 +40,9 @@ class SeamlessDispatcher : public btCollisionDispatcher {
   }
 
   std::function<void()> after_narrow_phase;
+  // Pairs the world processes itself, after Bullet's and before the seams
+  // are filtered (simulation.track_pairs: station; track_pairs.hpp).
+  std::function<void(const btDispatcherInfo&)> own_pairs;
   // Pairs whose contacts a force element of the world carries instead of
   // the solver (the impact law): their manifolds are kept, not solved.
   std::function<bool(const btCollisionObject*, const btCollisionObject*)> solver_ignores;

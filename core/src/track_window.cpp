@@ -45,6 +45,19 @@ void World::Impl::index_track_objects() {
   });
   longest_track_piece = 0;
   for (const TrackSlot& t : track_slots) longest_track_piece = std::max(longest_track_piece, t.x1 - t.x0);
+  // track_pairs: station: held track objects never move, so their boxes
+  // once, and the short and the long pieces each by x0.
+  track_boxes.resize(track_objects.size());
+  for (std::size_t i = 0; i < track_objects.size(); ++i) {
+    const btCollisionObject& o = *track_objects[i];
+    o.getCollisionShape()->getAabb(o.getWorldTransform(), track_boxes[i][0], track_boxes[i][1]);
+  }
+  for (int k : track_by_x0) {
+    const TrackSlot& t = track_slots[size_t(k)];
+    PieceIndex& index = pieces[t.x1 - t.x0 <= kShortPiece ? 0 : 1];
+    index.by_x0.push_back(k);
+    index.longest = std::max(index.longest, t.x1 - t.x0);
+  }
 }
 
 void World::Impl::update_track_window() {

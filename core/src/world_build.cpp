@@ -741,6 +741,8 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   dispatcher->nothing_to_do = &CollisionCull::compound_idle;
   dispatcher->idle_when_empty = s.simulation.narrow_phase == "closed_form";
   dispatcher->after_narrow_phase = [this] { absorb_handover_overlaps(); };
+  if (s.simulation.track_pairs == "station")
+    dispatcher->own_pairs = [this](const btDispatcherInfo& info) { process_track_pairs(info); };
   crushing = s.simulation.impact_law == "crushing";
   if (crushing) dispatcher->solver_ignores = &World::Impl::impact_pair;
   dispatcher->reach = [this](const btCollisionObject* a, const btCollisionObject* b) { return reach(a, b); };
@@ -779,6 +781,11 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   }
   if (s.contact.method == "table") contact->use_table();
   index_track_objects();
+  if (s.simulation.track_pairs == "station") {
+    // The wheelsets' pairs are derail's own: none in Bullet's broadphase.
+    track_pairs = std::make_unique<TrackPairs>(*dispatcher, int(wheelsets.size()));
+    for (const BodyId& w : wheelsets) dynamics->drop_from_broadphase(*rigid[size_t(w.index)]);
+  }
   update_track_window();
   contacts.resize(wheelsets.size());
   on_rail.assign(wheelsets.size(), {true, true});
@@ -791,6 +798,7 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
 }
 
 World::Impl::~Impl() {
+  track_pairs.reset();  // its manifolds name the bodies below
   // Bullet objects must leave the world before they are destroyed.
   for (auto& j : joints) dynamics->removeConstraint(j.get());
   for (auto& b : rigid) dynamics->removeRigidBody(b.get());

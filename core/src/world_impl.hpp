@@ -21,6 +21,7 @@
 #include "collision_cull.hpp"
 #include "impact/impact.hpp"
 #include "seam_filter.hpp"
+#include "track_pairs.hpp"
 #include "derail/suspension.hpp"
 #include "derail/vehicle_layout.hpp"
 #include "derail/vehicle_outline.hpp"
@@ -330,8 +331,22 @@ class DerailDynamicsWorld : public btDiscreteDynamicsWorld {
     if (getForceUpdateAllAabbs()) return btDiscreteDynamicsWorld::updateAabbs();
     in_world_order(moving_);
     for (btRigidBody* b : moving_)
-      if (b->isActive()) updateSingleAabb(b);
+      if (b->isActive() && b->getBroadphaseHandle()) updateSingleAabb(b);
   }
+  // Takes a body out of the broadphase, as removing it from the world does,
+  // but leaves it in the world (track_pairs: station: a wheelset's pairs are
+  // derail's own). Bullet then has no pair of it, and so no island union.
+  void drop_from_broadphase(btCollisionObject& o) {
+    if (btBroadphaseProxy* h = o.getBroadphaseHandle()) {
+      getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(h, getDispatcher());
+      getBroadphase()->destroyProxy(h, getDispatcher());
+      o.setBroadphaseHandle(nullptr);
+    }
+  }
+  // Pairs of bodies outside the broadphase that share an island this step
+  // (a wheelset and a loose sleeper whose boxes meet), as Bullet's
+  // broadphase pairs unite theirs.
+  std::vector<std::pair<const btCollisionObject*, const btCollisionObject*>> united;
   void detect_collisions() {
     btDiscreteDynamicsWorld::performDiscreteCollisionDetection();
     detected_ = true;
@@ -382,6 +397,7 @@ class DerailDynamicsWorld : public btDiscreteDynamicsWorld {
       if (a && !a->isStaticOrKinematicObject() && b && !b->isStaticOrKinematicObject())
         union_find.unite(a->getIslandTag(), b->getIslandTag());
     };
+    for (const auto& [p, q] : united) unite(p, q);
     for (int i = 0; i < m_predictiveManifolds.size(); ++i)
       unite(m_predictiveManifolds[i]->getBody0(), m_predictiveManifolds[i]->getBody1());
     for (int i = 0; i < m_constraints.size(); ++i)
@@ -437,6 +453,22 @@ struct World::Impl {
   std::vector<int> track_by_x0;           // track object indices by x0 (then index)
   double longest_track_piece = 0;         // [m] largest x1 - x0
   std::vector<int> track_in_world;        // indices now in the world, in track_by_x0 order
+  // simulation.track_pairs: station: the wheelsets' pairs with the held
+  // track (freed before the dispatcher), each object's box, and one
+  // wheelset's candidates of the step (world_track_pairs.cpp).
+  std::unique_ptr<TrackPairs> track_pairs;
+  std::vector<std::array<btVector3, 2>> track_boxes;  // per track object
+  std::vector<TrackPairs::Candidate> track_candidates;
+  // The track objects by x0 in two lists, pieces up to kShortPiece long
+  // (sleepers, clamps) and longer (slab, rails, walls), each with its
+  // longest: a wheelset's search reaches back only as far as its list's
+  // pieces are long.
+  static constexpr double kShortPiece = 1.0;  // [m]
+  struct PieceIndex {
+    std::vector<int> by_x0;
+    double longest = 0;
+  };
+  std::array<PieceIndex, 2> pieces;
   std::vector<std::unique_ptr<btRigidBody>> rigid;  // index = BodyId.index
   std::vector<std::unique_ptr<btTypedConstraint>> joints;
   std::vector<std::unique_ptr<btRigidBody>> loose_sleepers;
@@ -584,6 +616,12 @@ struct World::Impl {
   int rigid_index(const btCollisionObject* o) const;
   std::string part_name(const ImpactRecord& r, int* wheel_key) const;
   void set_wheelset_mask(int k);
+  // The collision groups of the track wheelset k may meet now: the rails of
+  // its wheels off them too.
+  int wheelset_track_mask(int k) const;
+  // simulation.track_pairs: station: every wheelset's pairs with the held
+  // track, from the narrow phase (world_track_pairs.cpp).
+  void process_track_pairs(const btDispatcherInfo& info);
   // Whether wheelset k's collision shape overlaps its rail on `side` (0
   // left) by more than a resting contact, as Bullet sees it.
   // Deepest penetration of wheelset k's collision shape into its rail on

@@ -405,14 +405,21 @@ SeamlessDispatcher::Reach World::Impl::reach(const btCollisionObject* a, const b
   return fixed ? Reach::cannot_touch_while_paired : Reach::cannot_touch;
 }
 
-void World::Impl::set_wheelset_mask(int k) {
-  // Bullet only re-filters pairs when an object enters the broadphase again.
-  btRigidBody* body = rigid[size_t(wheelsets[size_t(k)].index)].get();
+int World::Impl::wheelset_track_mask(int k) const {
   int mask = group::wheelset_mask;
   if (!on_rail[size_t(k)][0]) mask |= group::rail_left;
   if (!on_rail[size_t(k)][1]) mask |= group::rail_right;
+  return mask;
+}
+
+void World::Impl::set_wheelset_mask(int k) {
+  // track_pairs: station finds the track's pairs by the mask each step,
+  // and Bullet's broadphase holds no wheelset.
+  if (track_pairs) return;
+  // Bullet only re-filters pairs when an object enters the broadphase again.
+  btRigidBody* body = rigid[size_t(wheelsets[size_t(k)].index)].get();
   dynamics->removeRigidBody(body);
-  dynamics->addRigidBody(body, group::wheelset, mask);
+  dynamics->addRigidBody(body, group::wheelset, wheelset_track_mask(k));
 }
 
 double World::Impl::rail_overlap(int k, int side) const {

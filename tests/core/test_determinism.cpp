@@ -41,12 +41,14 @@ TEST(Determinism, TwoFreshWorldsGiveBitIdenticalStates) {
   EXPECT_NE(hash_states(a), hash_states(fresh));
 }
 
-TEST(Determinism, ADerailmentGivesBitIdenticalStatesWithEitherNarrowPhase) {
+TEST(Determinism, ADerailmentGivesBitIdenticalStatesWithEitherNarrowPhaseAndEitherTrackPairs) {
   // Through the wheels' strikes on the sleepers and the wall (derailment at
   // about 0.24 s), where the narrow phase finds contacts every step.
-  for (const char* narrow_phase : {"gjk", "closed_form"}) {
-    SCOPED_TRACE(narrow_phase);
-    const Scenario sc = test::load("wagon-52kmh-dcp1.yaml", {{"simulation.narrow_phase", narrow_phase}});
+  for (const auto& [narrow_phase, track_pairs] : {std::pair{"gjk", "broadphase"}, std::pair{"closed_form", "broadphase"},
+                                                  std::pair{"closed_form", "station"}}) {
+    SCOPED_TRACE(std::string(narrow_phase) + ", " + track_pairs);
+    const Scenario sc = test::load("wagon-52kmh-dcp1.yaml", {{"simulation.narrow_phase", narrow_phase},
+                                                             {"simulation.track_pairs", track_pairs}});
     World a(sc), b(sc);
     for (int i = 0; i < 2000; ++i) {
       a.step();

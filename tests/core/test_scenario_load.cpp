@@ -349,6 +349,7 @@ std::vector<std::pair<std::string, std::string>> AllStrings(const Scenario& s) {
       {"description", s.description},
       {"simulation.impact_law", s.simulation.impact_law},
       {"simulation.narrow_phase", s.simulation.narrow_phase},
+      {"simulation.track_pairs", s.simulation.track_pairs},
       {"contact.method", s.contact.method},
       {"track.rail.profile", s.track.rail.profile.path},
       {"vehicle.name", s.vehicle.name},
@@ -1116,7 +1117,7 @@ TEST(ScenarioOverrides, ErrorsPointIntoTheOverride) {
 const std::string kFull = R"(name: full
 description: "Every key set: \"quoted\", back\\slash, tab\tand unicode \u00e9."
 simulation: {duration: 2.5 s, time_step: 0.25 ms, gravity: 9.81 m/s^2, solver_iterations: 37, impact_law: bullet,
-            narrow_phase: closed_form}
+            narrow_phase: closed_form, track_pairs: station}
 output: {timeseries_rate: 333 Hz}
 track:
   length: 120 m
@@ -1371,6 +1372,7 @@ TEST(ScenarioResolved, WagonResolvedTextIsFixed) {
       "  solver_iterations: 20\n"
       "  impact_law: \"crushing\"\n"
       "  narrow_phase: \"gjk\"\n"
+      "  track_pairs: \"broadphase\"\n"
       "output:\n"
       "  timeseries_rate: 1000 Hz\n"
       "track:\n"

@@ -1,0 +1,158 @@
+#include "track_pairs.hpp"
+
+#include <utility>
+
+#include <BulletCollision/BroadphaseCollision/btCollisionAlgorithm.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btCollisionObject.h>
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <LinearMath/btAabbUtil2.h>
+
+namespace derail {
+
+TrackPairs::TrackPairs(btCollisionDispatcher& dispatcher, int wheelsets)
+    : dispatcher_(dispatcher), pairs_(std::size_t(wheelsets)) {}
+
+TrackPairs::~TrackPairs() {
+  for (std::vector<Pair>& pairs : pairs_)
+    for (Pair& p : pairs) end(p);
+}
+
+void TrackPairs::end(Pair& pair) {
+  for (btCollisionAlgorithm*& a : pair.child) {
+    if (!a) continue;
+    a->~btCollisionAlgorithm();
+    dispatcher_.freeCollisionAlgorithm(a);
+    a = nullptr;
+  }
+  pair.live = 0;
+}
+
+bool TrackPairs::holds_points(const Pair& pair) {
+  for (btCollisionAlgorithm* a : pair.child) {
+    if (!a) continue;
+    manifolds_.resize(0);
+    a->getAllContactManifolds(manifolds_);
+    for (int m = 0; m < manifolds_.size(); ++m)
+      if (manifolds_[m]->getNumContacts() > 0) return true;
+  }
+  return false;
+}
+
+void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& lo, const btVector3& hi,
+                         const std::vector<Candidate>& candidates, const btDispatcherInfo& info) {
+  const auto* compound = static_cast<const btCompoundShape*>(body.getCollisionShape());
+  const btTransform& world = body.getWorldTransform();
+  const int n = compound->getNumChildShapes();
+  // The children's poses and boxes, once a pair needs them (a wheelset on
+  // its rails mostly has none to process).
+  bool children_known = false;
+  auto know_children = [&] {
+    if (children_known) return;
+    children_.resize(std::size_t(n));
+    for (int i = 0; i < n; ++i) {
+      Child& c = children_[std::size_t(i)];
+      c.world = world * compound->getChildTransform(i);
+      compound->getChildShape(i)->getAabb(c.world, c.lo, c.hi);
+      compound->getChildShape(i)->getAabb(compound->getChildTransform(i), c.local_lo, c.local_hi);
+    }
+    children_known = true;
+  };
+
+  std::vector<Pair>& pairs = pairs_[std::size_t(k)];
+  taken_.assign(pairs.size(), 0);
+  next_.clear();
+  const btCollisionObjectWrapper body_wrap(nullptr, compound, &body, world, -1, -1);
+  for (const Candidate& c : candidates) {
+    // Its pair, if one lives (a handful per wheelset: a linear search).
+    std::size_t at = 0;
+    while (at < pairs.size() && (taken_[at] || pairs[at].object != c.object)) ++at;
+    const bool paired = at < pairs.size();
+    if (!paired && !TestAabbAgainstAabb2(lo, hi, c.lo, c.hi)) continue;  // no child can meet it
+    // As Bullet's skip of an idle pair (seam_filter.cpp): what cannot touch
+    // and holds no point has nothing to refresh, make or free.
+    const bool idle = !c.may_touch && (!paired || !holds_points(pairs[at]));
+    if (paired) taken_[at] = 1;
+    if (idle) {
+      if (paired) next_.push_back(std::move(pairs[at]));
+      continue;
+    }
+    Pair pair = paired ? std::move(pairs[at]) : Pair{c.object, std::vector<btCollisionAlgorithm*>(std::size_t(n)), 0};
+    know_children();
+
+    const btCollisionObjectWrapper object_wrap(nullptr, c.object->getCollisionShape(), c.object,
+                                               c.object->getWorldTransform(), -1, -1);
+    bool local_known = false;
+    btVector3 local_lo, local_hi;
+    btManifoldResult result(&body_wrap, &object_wrap);
+    // Every child manifold's points refreshed first, as Bullet does.
+    for (btCollisionAlgorithm* a : pair.child) {
+      if (!a) continue;
+      manifolds_.resize(0);
+      a->getAllContactManifolds(manifolds_);
+      for (int m = 0; m < manifolds_.size(); ++m)
+        if (manifolds_[m]->getNumContacts()) {
+          result.setPersistentManifold(manifolds_[m]);
+          result.refreshContactPoints();
+          result.setPersistentManifold(nullptr);
+        }
+    }
+    for (int i = 0; i < n; ++i) {
+      const Child& child = children_[std::size_t(i)];
+      btCollisionAlgorithm*& a = pair.child[std::size_t(i)];
+      if (!TestAabbAgainstAabb2(child.lo, child.hi, c.lo, c.hi)) {
+        // A child whose box no longer meets the object's loses its algorithm.
+        if (a) {
+          a->~btCollisionAlgorithm();
+          dispatcher_.freeCollisionAlgorithm(a);
+          a = nullptr;
+          --pair.live;
+        }
+        continue;
+      }
+      // Bullet's second test: the object's box in the wheelset's frame
+      // against the child's there (its compound tree's leaf), once needed.
+      if (!local_known) {
+        c.object->getCollisionShape()->getAabb(world.inverse() * c.object->getWorldTransform(), local_lo, local_hi);
+        local_known = true;
+      }
+      if (!TestAabbAgainstAabb2(local_lo, local_hi, child.local_lo, child.local_hi)) continue;
+      const btCollisionObjectWrapper child_wrap(&body_wrap, compound->getChildShape(i), &body, child.world, -1, i);
+      if (!a) {
+        a = dispatcher_.findAlgorithm(&child_wrap, &object_wrap, nullptr, BT_CONTACT_POINT_ALGORITHMS);
+        ++pair.live;
+      }
+      result.setBody0Wrap(&child_wrap);
+      result.setShapeIdentifiersA(-1, i);
+      a->processCollision(&child_wrap, &object_wrap, info, &result);
+      result.setBody0Wrap(&body_wrap);
+    }
+    if (pair.live > 0) next_.push_back(std::move(pair));
+  }
+  // Pairs with no candidate this step end (their objects left its reach or
+  // its mask: a wheel back on its rail).
+  for (std::size_t at = 0; at < pairs.size(); ++at)
+    if (!taken_[at]) end(pairs[at]);
+  pairs.swap(next_);
+}
+
+void TrackPairs::forget(const btCollisionObject* object) {
+  for (std::vector<Pair>& pairs : pairs_)
+    for (std::size_t at = 0; at < pairs.size();) {
+      if (pairs[at].object != object) {
+        ++at;
+        continue;
+      }
+      end(pairs[at]);
+      pairs.erase(pairs.begin() + std::ptrdiff_t(at));
+    }
+}
+
+int TrackPairs::live_pairs() const {
+  int count = 0;
+  for (const std::vector<Pair>& pairs : pairs_) count += int(pairs.size());
+  return count;
+}
+
+}  // namespace derail

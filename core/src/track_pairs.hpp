@@ -1,0 +1,88 @@
+// The wheelsets' pairs with the held track, found from their stations
+// instead of by Bullet's broadphase (simulation.track_pairs: station).
+//
+// The held track is a fixed array of static boxes and prisms sorted along
+// the track (World::Impl::track_by_x0), so the objects a wheelset may meet
+// follow from where it is: no broadphase tree to update, no pair cache to
+// walk, no pair to skip. The world lists a wheelset's candidates each step
+// (world_track_pairs.cpp); each is processed as Bullet's compound algorithm
+// processes a compound's pair (LeanCompoundAlgorithm in collision_cull.cpp):
+// the points of every child manifold refreshed first, then each child whose
+// box meets the object's (in the world, and in the wheelset's frame) through
+// the dispatcher's own algorithm for the two shapes (the cull and, with narrow_phase: closed_form, the closed forms),
+// a child algorithm made when its box first meets and freed when it no
+// longer does. The manifolds are the dispatcher's, so the solver, the
+// impact law and the seam filter see them as any other.
+#pragma once
+
+#include <vector>
+
+#include <BulletCollision/BroadphaseCollision/btCollisionAlgorithm.h>  // btManifoldArray
+#include <LinearMath/btTransform.h>
+
+class btCollisionDispatcher;
+class btCollisionObject;
+struct btDispatcherInfo;
+
+namespace derail {
+
+class TrackPairs {
+ public:
+  // A track object that may meet a wheelset this step: its box (the
+  // shape's, margin included, as Bullet's compound algorithm tests it) and
+  // whether the world says it can touch now (World::Impl::reach).
+  struct Candidate {
+    const btCollisionObject* object = nullptr;
+    btVector3 lo, hi;
+    bool may_touch = true;
+  };
+
+  TrackPairs(btCollisionDispatcher& dispatcher, int wheelsets);
+  ~TrackPairs();  // frees every child algorithm, and so its manifold
+  TrackPairs(const TrackPairs&) = delete;
+  TrackPairs& operator=(const TrackPairs&) = delete;
+
+  // Wheelset `k`'s pairs this step, its body a compound of convex shapes
+  // with the box [lo, hi] (its shape's), `candidates` in a fixed order (the
+  // same objects in the same order from step to step). A pair with no
+  // candidate this step ends. A candidate that cannot touch is not
+  // processed while its pair holds no point.
+  void process(int k, const btCollisionObject& body, const btVector3& lo, const btVector3& hi,
+               const std::vector<Candidate>& candidates, const btDispatcherInfo& info);
+
+  // Ends every pair with `object` (a sleeper broken loose, out of the world).
+  void forget(const btCollisionObject* object);
+
+  // Whether wheelset k and `object` have a pair (it holds a child algorithm).
+  bool paired(int k, const btCollisionObject* object) const {
+    for (const Pair& p : pairs_[std::size_t(k)])
+      if (p.object == object) return true;
+    return false;
+  }
+  int live_pairs() const;  // pairs holding a child algorithm (for tests)
+
+ private:
+  struct Pair {
+    const btCollisionObject* object = nullptr;
+    std::vector<btCollisionAlgorithm*> child;  // per child shape of the wheelset
+    int live = 0;
+  };
+  struct Child {
+    btTransform world;
+    btVector3 lo, hi;              // its box in the world
+    btVector3 local_lo, local_hi;  // and in the wheelset's frame
+  };
+  bool holds_points(const Pair& pair);
+  void end(Pair& pair);
+
+  btCollisionDispatcher& dispatcher_;
+  std::vector<std::vector<Pair>> pairs_;  // per wheelset, in its candidates' order
+  // Per call, kept to spare allocations: the children's poses and boxes,
+  // the pairs carried over, and a pair's manifolds.
+  std::vector<Child> children_;
+  std::vector<Pair> next_;
+  std::vector<char> taken_;
+  btManifoldArray manifolds_;
+};
+
+}  // namespace derail
