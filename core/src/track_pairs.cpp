@@ -1,5 +1,6 @@
 #include "track_pairs.hpp"
 
+#include <stdexcept>
 #include <utility>
 
 #include <BulletCollision/BroadphaseCollision/btCollisionAlgorithm.h>
@@ -12,7 +13,7 @@
 namespace derail {
 
 TrackPairs::TrackPairs(btCollisionDispatcher& dispatcher, int wheelsets)
-    : dispatcher_(dispatcher), pairs_(std::size_t(wheelsets)) {}
+    : dispatcher_(dispatcher), pairs_(std::size_t(wheelsets)), local_boxes_(std::size_t(wheelsets)) {}
 
 TrackPairs::~TrackPairs() {
   for (std::vector<Pair>& pairs : pairs_)
@@ -45,6 +46,7 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
   const auto* compound = static_cast<const btCompoundShape*>(body.getCollisionShape());
   const btTransform& world = body.getWorldTransform();
   const int n = compound->getNumChildShapes();
+  if (n > kMaxChildren) throw std::length_error("TrackPairs: a wheelset of more than 8 child shapes");
   // The children's poses and boxes, once a pair needs them (a wheelset on
   // its rails mostly has none to process).
   bool children_known = false;
@@ -55,11 +57,19 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
       Child& c = children_[std::size_t(i)];
       c.world = world * compound->getChildTransform(i);
       compound->getChildShape(i)->getAabb(c.world, c.lo, c.hi);
-      compound->getChildShape(i)->getAabb(compound->getChildTransform(i), c.local_lo, c.local_hi);
     }
     children_known = true;
   };
 
+  // The children's boxes in the wheelset's frame (its compound tree's
+  // leaves) never change: found once.
+  std::vector<std::array<btVector3, 2>>& local = local_boxes_[std::size_t(k)];
+  if (int(local.size()) != n) {
+    local.resize(std::size_t(n));
+    for (int i = 0; i < n; ++i)
+      compound->getChildShape(i)->getAabb(compound->getChildTransform(i), local[std::size_t(i)][0],
+                                          local[std::size_t(i)][1]);
+  }
   std::vector<Pair>& pairs = pairs_[std::size_t(k)];
   taken_.assign(pairs.size(), 0);
   next_.clear();
@@ -78,8 +88,14 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
       if (paired) next_.push_back(std::move(pairs[at]));
       continue;
     }
-    Pair pair = paired ? std::move(pairs[at]) : Pair{c.object, std::vector<btCollisionAlgorithm*>(std::size_t(n)), 0};
     know_children();
+    if (!paired) {  // a new pair only where a child's box meets the object's
+      bool meets = false;
+      for (int i = 0; i < n && !meets; ++i)
+        meets = TestAabbAgainstAabb2(children_[std::size_t(i)].lo, children_[std::size_t(i)].hi, c.lo, c.hi);
+      if (!meets) continue;
+    }
+    Pair pair = paired ? std::move(pairs[at]) : Pair{c.object, {}, 0};
 
     const btCollisionObjectWrapper object_wrap(nullptr, c.object->getCollisionShape(), c.object,
                                                c.object->getWorldTransform(), -1, -1);
@@ -117,7 +133,7 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
         c.object->getCollisionShape()->getAabb(world.inverse() * c.object->getWorldTransform(), local_lo, local_hi);
         local_known = true;
       }
-      if (!TestAabbAgainstAabb2(local_lo, local_hi, child.local_lo, child.local_hi)) continue;
+      if (!TestAabbAgainstAabb2(local_lo, local_hi, local[std::size_t(i)][0], local[std::size_t(i)][1])) continue;
       const btCollisionObjectWrapper child_wrap(&body_wrap, compound->getChildShape(i), &body, child.world, -1, i);
       if (!a) {
         a = dispatcher_.findAlgorithm(&child_wrap, &object_wrap, nullptr, BT_CONTACT_POINT_ALGORITHMS);

@@ -15,6 +15,7 @@
 // impact law and the seam filter see them as any other.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include <BulletCollision/BroadphaseCollision/btCollisionAlgorithm.h>  // btManifoldArray
@@ -62,21 +63,23 @@ class TrackPairs {
   int live_pairs() const;  // pairs holding a child algorithm (for tests)
 
  private:
+  static constexpr int kMaxChildren = 8;  // a wheelset has five (world_build.cpp)
   struct Pair {
     const btCollisionObject* object = nullptr;
-    std::vector<btCollisionAlgorithm*> child;  // per child shape of the wheelset
+    std::array<btCollisionAlgorithm*, kMaxChildren> child{};  // per child shape of the wheelset
     int live = 0;
   };
-  struct Child {
+  struct Child {  // a wheelset's child shape this step
     btTransform world;
-    btVector3 lo, hi;              // its box in the world
-    btVector3 local_lo, local_hi;  // and in the wheelset's frame
+    btVector3 lo, hi;  // its box in the world
   };
   bool holds_points(const Pair& pair);
   void end(Pair& pair);
 
   btCollisionDispatcher& dispatcher_;
   std::vector<std::vector<Pair>> pairs_;  // per wheelset, in its candidates' order
+  // Per wheelset, its children's boxes in its own frame (found once).
+  std::vector<std::vector<std::array<btVector3, 2>>> local_boxes_;
   // Per call, kept to spare allocations: the children's poses and boxes,
   // the pairs carried over, and a pair's manifolds.
   std::vector<Child> children_;
