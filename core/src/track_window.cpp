@@ -121,6 +121,7 @@ void World::Impl::update_track_window() {
     dynamics->addCollisionObject(track_objects[size_t(k)].get(), t.group, group::mask_of(t.group));
     t.in_world = true;
   }
+  if (!leaving.empty() || !entering.empty()) ++track_epoch;
   track_in_world = std::move(wanted);
 }
 

@@ -502,6 +502,7 @@ void World::Impl::break_sleeper(int index, double force) {
   // Struck, so in the track window: out of it for good.
   dynamics->removeCollisionObject(held);
   if (track_pairs) track_pairs->forget(held);
+  ++track_epoch;
   track_slots[size_t(s.object)].retired = true;
   track_slots[size_t(s.object)].in_world = false;
   const auto pos = std::find(track_by_x0.begin(), track_by_x0.end(), s.object) - track_by_x0.begin();

@@ -469,6 +469,25 @@ struct World::Impl {
     double longest = 0;
   };
   std::array<PieceIndex, 2> pieces;
+  // Per wheelset, the held pieces near it: those whose boxes meet its box
+  // fattened by kNearMargin, in the lists' order, and whether each can
+  // touch it, found again only when its box leaves the fattened one, its
+  // mask changes, or the track in the world does (track_epoch), as a
+  // broadphase keeps fattened boxes.
+  static constexpr double kNearMargin = 0.1;  // [m]
+  struct NearTrack {
+    btVector3 lo, hi;       // the fattened box
+    double s_lo = 0, s_hi = 0;  // and its extent along the track
+    int mask = -1;
+    long epoch = -1;
+    struct Piece {
+      int object;
+      bool may_touch;  // World::Impl::reach, which rests on the mask (the wheels on their rails) and the piece
+    };
+    std::vector<Piece> pieces;
+  };
+  std::vector<NearTrack> near_track;
+  long track_epoch = 0;  // counts the changes of the held track in the world
   std::vector<std::unique_ptr<btRigidBody>> rigid;  // index = BodyId.index
   std::vector<std::unique_ptr<btTypedConstraint>> joints;
   std::vector<std::unique_ptr<btRigidBody>> loose_sleepers;

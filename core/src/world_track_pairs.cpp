@@ -11,6 +11,7 @@ namespace derail {
 void World::Impl::process_track_pairs(const btDispatcherInfo& info) {
   using Reach = SeamlessDispatcher::Reach;
   dynamics->united.clear();
+  near_track.resize(wheelsets.size());
   for (std::size_t k = 0; k < wheelsets.size(); ++k) {
     const btRigidBody& body = *rigid[size_t(wheelsets[k].index)];
     btVector3 lo, hi;
@@ -27,26 +28,49 @@ void World::Impl::process_track_pairs(const btDispatcherInfo& info) {
       s_hi = wheelset_station[k] + reach_along;
     }
     const int mask = wheelset_track_mask(int(k));
-    track_candidates.clear();
-    for (const PieceIndex& index : pieces) {
-      const auto first = std::lower_bound(index.by_x0.begin(), index.by_x0.end(), s_lo - index.longest,
-                                          [this](int i, double x) { return track_slots[size_t(i)].x0 < x; });
-      for (auto it = first; it != index.by_x0.end() && track_slots[size_t(*it)].x0 <= s_hi; ++it) {
-        const TrackSlot& t = track_slots[size_t(*it)];
-        if (!t.in_world || t.x1 < s_lo || !(t.group & mask)) continue;
-        const btCollisionObject* o = track_objects[size_t(*it)].get();
-        const std::array<btVector3, 2>& box = track_boxes[size_t(*it)];
-        // Only what can change: a pair that lives (processed even where
-        // the boxes part, to free its child algorithms), and an object
-        // whose box meets the wheelset's and that can touch it.
-        const bool paired = track_pairs->paired(int(k), o);
-        if (!TestAabbAgainstAabb2(lo, hi, box[0], box[1])) {
-          if (paired) track_candidates.push_back({o, box[0], box[1], true});
-          continue;
+
+    // The pieces near it, found again when it has left their fattened box:
+    // in each list, by binary search, those whose extent along the track
+    // meets the fattened one (reaching back by the list's longest piece),
+    // in the world, of the groups it may meet, whose boxes meet it; and
+    // whether each can touch it, which holds while the mask does.
+    NearTrack& near = near_track[k];
+    const bool inside = near.lo.x() <= lo.x() && near.lo.y() <= lo.y() && near.lo.z() <= lo.z() &&
+                        hi.x() <= near.hi.x() && hi.y() <= near.hi.y() && hi.z() <= near.hi.z() &&
+                        near.s_lo <= s_lo && s_hi <= near.s_hi;
+    if (!inside || near.mask != mask || near.epoch != track_epoch) {
+      const btVector3 margin(kNearMargin, kNearMargin, kNearMargin);
+      near.lo = lo - margin, near.hi = hi + margin;
+      near.s_lo = s_lo - kNearMargin, near.s_hi = s_hi + kNearMargin;
+      near.mask = mask, near.epoch = track_epoch;
+      near.pieces.clear();
+      for (const PieceIndex& index : pieces) {
+        const auto first = std::lower_bound(index.by_x0.begin(), index.by_x0.end(), near.s_lo - index.longest,
+                                            [this](int i, double x) { return track_slots[size_t(i)].x0 < x; });
+        for (auto it = first; it != index.by_x0.end() && track_slots[size_t(*it)].x0 <= near.s_hi; ++it) {
+          const TrackSlot& t = track_slots[size_t(*it)];
+          const std::array<btVector3, 2>& box = track_boxes[size_t(*it)];
+          if (t.in_world && t.x1 >= near.s_lo && (t.group & mask) &&
+              TestAabbAgainstAabb2(near.lo, near.hi, box[0], box[1]))
+            near.pieces.push_back({*it, reach(&body, track_objects[size_t(*it)].get()) == Reach::may_touch});
         }
-        const bool may_touch = reach(&body, o) == Reach::may_touch;
-        if (may_touch || paired) track_candidates.push_back({o, box[0], box[1], may_touch});
       }
+    }
+
+    // Of those, only what can change: each it is paired with (processed
+    // even where the boxes part, to free its algorithms), and each whose
+    // box meets its own and that can touch it. (A pair lives only while
+    // the boxes meet, so its object is near.)
+    track_candidates.clear();
+    for (const NearTrack::Piece& piece : near.pieces) {
+      const TrackSlot& t = track_slots[size_t(piece.object)];
+      if (t.x1 < s_lo || t.x0 > s_hi) continue;
+      const btCollisionObject* o = track_objects[size_t(piece.object)].get();
+      const bool paired = track_pairs->paired(int(k), o);
+      if (!piece.may_touch && !paired) continue;  // nothing to do wherever its box lies
+      const std::array<btVector3, 2>& box = track_boxes[size_t(piece.object)];
+      const bool meets = TestAabbAgainstAabb2(lo, hi, box[0], box[1]);
+      if (meets || paired) track_candidates.push_back({o, box[0], box[1], !meets || piece.may_touch});
     }
     // Loose sleepers move: their boxes now. A wheelset and one whose boxes
     // meet share an island, as a broadphase pair of theirs would.
