@@ -8,7 +8,6 @@
 #include <BulletCollision/CollisionDispatch/btCollisionObject.h>
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
-#include <LinearMath/btAabbUtil2.h>
 
 namespace derail {
 
@@ -79,7 +78,7 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
     std::size_t at = 0;
     while (at < pairs.size() && (taken_[at] || pairs[at].object != c.object)) ++at;
     const bool paired = at < pairs.size();
-    if (!paired && !TestAabbAgainstAabb2(lo, hi, c.lo, c.hi)) continue;  // no child can meet it
+    if (!paired && !boxes_meet(lo, hi, c.lo, c.hi)) continue;  // no child can meet it
     // As Bullet's skip of an idle pair (seam_filter.cpp): what cannot touch
     // and holds no point has nothing to refresh, make or free.
     const bool idle = !c.may_touch && (!paired || !holds_points(pairs[at]));
@@ -92,7 +91,7 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
     if (!paired) {  // a new pair only where a child's box meets the object's
       bool meets = false;
       for (int i = 0; i < n && !meets; ++i)
-        meets = TestAabbAgainstAabb2(children_[std::size_t(i)].lo, children_[std::size_t(i)].hi, c.lo, c.hi);
+        meets = boxes_meet(children_[std::size_t(i)].lo, children_[std::size_t(i)].hi, c.lo, c.hi);
       if (!meets) continue;
     }
     Pair pair = paired ? std::move(pairs[at]) : Pair{c.object, {}, 0};
@@ -117,7 +116,7 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
     for (int i = 0; i < n; ++i) {
       const Child& child = children_[std::size_t(i)];
       btCollisionAlgorithm*& a = pair.child[std::size_t(i)];
-      if (!TestAabbAgainstAabb2(child.lo, child.hi, c.lo, c.hi)) {
+      if (!boxes_meet(child.lo, child.hi, c.lo, c.hi)) {
         // A child whose box no longer meets the object's loses its algorithm.
         if (a) {
           a->~btCollisionAlgorithm();
@@ -133,7 +132,7 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
         c.object->getCollisionShape()->getAabb(world.inverse() * c.object->getWorldTransform(), local_lo, local_hi);
         local_known = true;
       }
-      if (!TestAabbAgainstAabb2(local_lo, local_hi, local[std::size_t(i)][0], local[std::size_t(i)][1])) continue;
+      if (!boxes_meet(local_lo, local_hi, local[std::size_t(i)][0], local[std::size_t(i)][1])) continue;
       const btCollisionObjectWrapper child_wrap(&body_wrap, compound->getChildShape(i), &body, child.world, -1, i);
       if (!a) {
         a = dispatcher_.findAlgorithm(&child_wrap, &object_wrap, nullptr, BT_CONTACT_POINT_ALGORITHMS);

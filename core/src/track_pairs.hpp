@@ -27,6 +27,14 @@ struct btDispatcherInfo;
 
 namespace derail {
 
+// Whether two boxes meet: Bullet's TestAabbAgainstAabb2, the same answer
+// for every input (NaN included), but leaving at the first axis they are
+// apart on (most candidates part along the track).
+inline bool boxes_meet(const btVector3& a_lo, const btVector3& a_hi, const btVector3& b_lo, const btVector3& b_hi) {
+  return !(a_lo.x() > b_hi.x() || a_hi.x() < b_lo.x()) && !(a_lo.z() > b_hi.z() || a_hi.z() < b_lo.z()) &&
+         !(a_lo.y() > b_hi.y() || a_hi.y() < b_lo.y());
+}
+
 class TrackPairs {
  public:
   // A track object that may meet a wheelset this step: its box (the

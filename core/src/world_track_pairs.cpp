@@ -51,7 +51,7 @@ void World::Impl::process_track_pairs(const btDispatcherInfo& info) {
           const TrackSlot& t = track_slots[size_t(*it)];
           const std::array<btVector3, 2>& box = track_boxes[size_t(*it)];
           if (t.in_world && t.x1 >= near.s_lo && (t.group & mask) &&
-              TestAabbAgainstAabb2(near.lo, near.hi, box[0], box[1]))
+              boxes_meet(near.lo, near.hi, box[0], box[1]))
             near.pieces.push_back({*it, reach(&body, track_objects[size_t(*it)].get()) == Reach::may_touch});
         }
       }
@@ -69,7 +69,7 @@ void World::Impl::process_track_pairs(const btDispatcherInfo& info) {
       const bool paired = track_pairs->paired(int(k), o);
       if (!piece.may_touch && !paired) continue;  // nothing to do wherever its box lies
       const std::array<btVector3, 2>& box = track_boxes[size_t(piece.object)];
-      const bool meets = TestAabbAgainstAabb2(lo, hi, box[0], box[1]);
+      const bool meets = boxes_meet(lo, hi, box[0], box[1]);
       if (meets || paired) track_candidates.push_back({o, box[0], box[1], !meets || piece.may_touch});
     }
     // Loose sleepers move: their boxes now. A wheelset and one whose boxes
@@ -78,7 +78,7 @@ void World::Impl::process_track_pairs(const btDispatcherInfo& info) {
       TrackPairs::Candidate c;
       c.object = sleeper.get();
       sleeper->getCollisionShape()->getAabb(sleeper->getWorldTransform(), c.lo, c.hi);
-      if (TestAabbAgainstAabb2(lo, hi, c.lo, c.hi)) dynamics->united.push_back({&body, sleeper.get()});
+      if (boxes_meet(lo, hi, c.lo, c.hi)) dynamics->united.push_back({&body, sleeper.get()});
       track_candidates.push_back(c);
     }
     track_pairs->process(int(k), body, lo, hi, track_candidates, info);
