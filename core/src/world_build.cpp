@@ -782,9 +782,18 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   if (s.contact.method == "table") contact->use_table();
   index_track_objects();
   if (s.simulation.track_pairs == "station") {
-    // The wheelsets' pairs are derail's own: none in Bullet's broadphase.
-    track_pairs = std::make_unique<TrackPairs>(*dispatcher, int(wheelsets.size()));
-    for (const BodyId& w : wheelsets) dynamics->drop_from_broadphase(*rigid[size_t(w.index)]);
+    // The pairs of the wheelsets, and of the vehicle's other compound
+    // bodies (frames, car bodies), with the track are derail's own: none of
+    // them in Bullet's broadphase, which keeps what pairs with loose
+    // sleepers only.
+    for (const BodyId& w : wheelsets) station_bodies.push_back({w.index, -1});
+    for (std::size_t i = 0; i < rigid.size(); ++i) {
+      btRigidBody& b = *rigid[i];
+      if (b.getBroadphaseHandle()->m_collisionFilterGroup == group::vehicle && b.getCollisionShape()->isCompound())
+        station_bodies.push_back({int(i), group::vehicle_mask & ~group::loose});
+    }
+    track_pairs = std::make_unique<TrackPairs>(*dispatcher, int(station_bodies.size()));
+    for (const StationBody& sb : station_bodies) dynamics->drop_from_broadphase(*rigid[size_t(sb.body)]);
   }
   update_track_window();
   contacts.resize(wheelsets.size());

@@ -334,8 +334,9 @@ class DerailDynamicsWorld : public btDiscreteDynamicsWorld {
       if (b->isActive() && b->getBroadphaseHandle()) updateSingleAabb(b);
   }
   // Takes a body out of the broadphase, as removing it from the world does,
-  // but leaves it in the world (track_pairs: station: a wheelset's pairs are
-  // derail's own). Bullet then has no pair of it, and so no island union.
+  // but leaves it in the world (track_pairs: station: its pairs with the
+  // track are derail's own). Bullet then has no pair of it, and so no
+  // island union.
   void drop_from_broadphase(btCollisionObject& o) {
     if (btBroadphaseProxy* h = o.getBroadphaseHandle()) {
       getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(h, getDispatcher());
@@ -457,6 +458,14 @@ struct World::Impl {
   // track (freed before the dispatcher), each object's box, and one
   // wheelset's candidates of the step (world_track_pairs.cpp).
   std::unique_ptr<TrackPairs> track_pairs;
+  // The bodies whose track pairs are TrackPairs': the wheelsets (their
+  // index k first, in order: mask -1, wheelset_track_mask(k)), then the
+  // vehicle's other compound bodies with their fixed masks.
+  struct StationBody {
+    int body;  // index in rigid
+    int mask;
+  };
+  std::vector<StationBody> station_bodies;
   std::vector<std::array<btVector3, 2>> track_boxes;  // per track object
   std::vector<TrackPairs::Candidate> track_candidates;
   // The track objects by x0 in two lists, pieces up to kShortPiece long
@@ -486,7 +495,8 @@ struct World::Impl {
     };
     std::vector<Piece> pieces;
   };
-  std::vector<NearTrack> near_track;
+  std::vector<NearTrack> near_track;      // per station body
+  std::vector<double> station_body_hint;  // per station body on a curve: its last station
   long track_epoch = 0;  // counts the changes of the held track in the world
   std::vector<std::unique_ptr<btRigidBody>> rigid;  // index = BodyId.index
   std::vector<std::unique_ptr<btTypedConstraint>> joints;
@@ -638,8 +648,8 @@ struct World::Impl {
   // The collision groups of the track wheelset k may meet now: the rails of
   // its wheels off them too.
   int wheelset_track_mask(int k) const;
-  // simulation.track_pairs: station: every wheelset's pairs with the held
-  // track, from the narrow phase (world_track_pairs.cpp).
+  // simulation.track_pairs: station: every station body's pairs with the
+  // held track, from the narrow phase (world_track_pairs.cpp).
   void process_track_pairs(const btDispatcherInfo& info);
   // Whether wheelset k's collision shape overlaps its rail on `side` (0
   // left) by more than a resting contact, as Bullet sees it.

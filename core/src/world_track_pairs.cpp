@@ -1,6 +1,7 @@
-// simulation.track_pairs: station: each wheelset's candidates among the held
-// track, from its place along the track, and the loose sleepers, handed to
-// TrackPairs (track_pairs.hpp) from the narrow phase.
+// simulation.track_pairs: station: each station body's candidates (the
+// wheelsets', the frames', the car bodies') among the held track, from its
+// place along the track, and the loose sleepers, handed to TrackPairs
+// (track_pairs.hpp) from the narrow phase.
 #include <algorithm>
 #include <cmath>
 
@@ -11,23 +12,29 @@ namespace derail {
 void World::Impl::process_track_pairs(const btDispatcherInfo& info) {
   using Reach = SeamlessDispatcher::Reach;
   dynamics->united.clear();
-  near_track.resize(wheelsets.size());
-  for (std::size_t k = 0; k < wheelsets.size(); ++k) {
-    const btRigidBody& body = *rigid[size_t(wheelsets[k].index)];
+  near_track.resize(station_bodies.size());
+  station_body_hint.resize(station_bodies.size(), -1.0);
+  for (std::size_t k = 0; k < station_bodies.size(); ++k) {
+    const bool wheelset = k < wheelsets.size();
+    const btRigidBody& body = *rigid[size_t(station_bodies[k].body)];
     btVector3 lo, hi;
     body.getCollisionShape()->getAabb(body.getWorldTransform(), lo, hi);
     // Its extent in the slots' coordinate: x on a straight track; on a
-    // curve, its station widened by its box's plan half-diagonal and the
+    // curve, its station (a wheelset's is this step's; another body's is
+    // found from its last) widened by its box's plan half-diagonal and the
     // box centre's offset from the body (a bound of its extent along the
     // track, as the track window takes it).
     double s_lo = lo.x(), s_hi = hi.x();
     if (curved) {
-      const btVector3 half = (hi - lo) / 2, off = (hi + lo) / 2 - body.getWorldTransform().getOrigin();
+      const btVector3& origin = body.getWorldTransform().getOrigin();
+      const btVector3 half = (hi - lo) / 2, off = (hi + lo) / 2 - origin;
       const double reach_along = std::hypot(half.x(), half.y()) + std::hypot(off.x(), off.y());
-      s_lo = wheelset_station[k] - reach_along;
-      s_hi = wheelset_station[k] + reach_along;
+      double& station = station_body_hint[k];
+      station = wheelset ? wheelset_station[k] : station_of(to_eigen(origin), station);
+      s_lo = station - reach_along;
+      s_hi = station + reach_along;
     }
-    const int mask = wheelset_track_mask(int(k));
+    const int mask = wheelset ? wheelset_track_mask(int(k)) : station_bodies[k].mask;
 
     // The pieces near it, found again when it has left their fattened box:
     // in each list, by binary search, those whose extent along the track
