@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include <BulletCollision/BroadphaseCollision/btDispatcher.h>
@@ -50,7 +52,7 @@ struct StationScene : WheelsetScene {
   TrackPairs pairs{dispatcher, 1};
   std::vector<TrackPairs::Candidate> candidates;
   btDispatcherInfo info;
-  explicit StationScene(bool closed_form) : WheelsetScene(closed_form, nullptr) {
+  explicit StationScene(bool closed_form, bool frame = false) : WheelsetScene(closed_form, nullptr, frame) {
     world.removeCollisionObject(&body);
     for (const btCollisionObject& o : track) {
       TrackPairs::Candidate c;
@@ -72,16 +74,17 @@ struct StationScene : WheelsetScene {
 
 }  // namespace
 
-// A wheelset wandering and tumbling over sleepers and a clamp for 4000 steps
-// has the same contact points, bit for bit, with its pairs found from the
-// candidates as with Bullet's broadphase, pair cache and derail's compound
-// algorithm (with its skip of idle pairs), with either narrow phase; the
-// wheels met the track often, and pairs came and went.
+// A wheelset, and a bogie frame's boxes, wandering and tumbling over
+// sleepers and a clamp for 4000 steps have the same contact points, bit for
+// bit, with their pairs found from the candidates as with Bullet's
+// broadphase, pair cache and derail's compound algorithm (with its skip of
+// idle pairs), with either narrow phase; the bodies met the track often,
+// and pairs came and went.
 TEST(TrackPairs, FindTheContactsOfBulletsBroadphase) {
-  for (bool closed_form : {false, true}) {
-    SCOPED_TRACE(closed_form ? "closed form" : "gjk");
-    WheelsetScene bullet(closed_form, &derail::CollisionCull::compound_idle);
-    StationScene station(closed_form);
+  for (const auto& [closed_form, frame] : {std::pair{false, false}, std::pair{true, false}, std::pair{true, true}}) {
+    SCOPED_TRACE(std::string(closed_form ? "closed form" : "gjk") + (frame ? ", frame" : ", wheelset"));
+    WheelsetScene bullet(closed_form, &derail::CollisionCull::compound_idle, frame);
+    StationScene station(closed_form, frame);
     derail::test::TumblingWheelset path{closed_form ? 23ull : 22ull};
     std::size_t points = 0;
     int changes = 0, previous = -1;

@@ -31,11 +31,14 @@ struct WheelsetScene {
   btCollisionWorld world{&dispatcher, &broadphase, &config};
   btCylinderShape tread{btVector3(0.43, 0.0625, 0.43)}, flange{btVector3(0.458, 0.0125, 0.458)},
       axle{btVector3(0.09, 0.75, 0.09)};
+  btBoxShape side_beam{btVector3(0.6, 0.05, 0.3)}, transom{btVector3(0.1, 0.75, 0.2)};
   btCompoundShape wheelset;
   btBoxShape sleeper{btVector3(0.13, 1.3, 0.1)}, clamp{btVector3(0.05, 0.04, 0.04)};
   std::vector<btCollisionObject> track = std::vector<btCollisionObject>(4);
   btCollisionObject body;
-  WheelsetScene(bool closed_form, bool (*skip)(const btBroadphasePair&)) {
+  // `frame`: the compound is a bogie frame's boxes (two side beams and a
+  // transom, as low as the wheelset's cylinders) instead.
+  WheelsetScene(bool closed_form, bool (*skip)(const btBroadphasePair&), bool frame = false) {
     cull.install(dispatcher, closed_form);
     dispatcher.idle_when_empty = closed_form;
     dispatcher.nothing_to_do = skip;
@@ -43,11 +46,19 @@ struct WheelsetScene {
                                          static_cast<btConvexInternalShape*>(&axle), static_cast<btConvexInternalShape*>(&sleeper),
                                          static_cast<btConvexInternalShape*>(&clamp)})
       shape->setMargin(0.002);
-    for (double side : {1.0, -1.0}) {
-      wheelset.addChildShape(btTransform(btMatrix3x3::getIdentity(), btVector3(0, side * 0.78, 0)), &tread);
-      wheelset.addChildShape(btTransform(btMatrix3x3::getIdentity(), btVector3(0, side * 0.71, 0)), &flange);
+    side_beam.setMargin(0.002);
+    transom.setMargin(0.002);
+    if (frame) {
+      for (double side : {1.0, -1.0})
+        wheelset.addChildShape(btTransform(btMatrix3x3::getIdentity(), btVector3(0, side * 0.8, -0.1)), &side_beam);
+      wheelset.addChildShape(btTransform(btMatrix3x3::getIdentity(), btVector3(0, 0, -0.2)), &transom);
+    } else {
+      for (double side : {1.0, -1.0}) {
+        wheelset.addChildShape(btTransform(btMatrix3x3::getIdentity(), btVector3(0, side * 0.78, 0)), &tread);
+        wheelset.addChildShape(btTransform(btMatrix3x3::getIdentity(), btVector3(0, side * 0.71, 0)), &flange);
+      }
+      wheelset.addChildShape(btTransform::getIdentity(), &axle);
     }
-    wheelset.addChildShape(btTransform::getIdentity(), &axle);
     const std::pair<btCollisionShape*, btVector3> placed[4] = {{&sleeper, btVector3(-0.6, 0, -0.27)},
                                                                {&sleeper, btVector3(0, 0, -0.27)},
                                                                {&sleeper, btVector3(0.6, 0, -0.27)},
