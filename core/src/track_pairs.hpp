@@ -1,18 +1,20 @@
-// The wheelsets' pairs with the held track, found from their stations
-// instead of by Bullet's broadphase (simulation.track_pairs: station).
+// The pairs of the wheelsets (and of the vehicle's other compound bodies)
+// with the held track, found from their stations instead of by Bullet's
+// broadphase (simulation.track_pairs: station).
 //
 // The held track is a fixed array of static boxes and prisms sorted along
-// the track (World::Impl::track_by_x0), so the objects a wheelset may meet
-// follow from where it is: no broadphase tree to update, no pair cache to
-// walk, no pair to skip. The world lists a wheelset's candidates each step
+// the track (World::Impl::pieces), so the objects a body may meet follow
+// from where it is: no broadphase tree to update, no pair cache to walk, no
+// pair to skip. The world lists a body's candidates each step
 // (world_track_pairs.cpp); each is processed as Bullet's compound algorithm
 // processes a compound's pair (LeanCompoundAlgorithm in collision_cull.cpp):
 // the points of every child manifold refreshed first, then each child whose
-// box meets the object's (in the world, and in the wheelset's frame) through
-// the dispatcher's own algorithm for the two shapes (the cull and, with narrow_phase: closed_form, the closed forms),
-// a child algorithm made when its box first meets and freed when it no
-// longer does. The manifolds are the dispatcher's, so the solver, the
-// impact law and the seam filter see them as any other.
+// box meets the object's (in the world, and in the body's frame) through the
+// dispatcher's own algorithm for the two shapes (the cull and, with
+// narrow_phase: closed_form, the closed forms), a child algorithm made when
+// its box first meets and freed when it no longer does. The manifolds are
+// the dispatcher's, so the solver, the impact law and the seam filter see
+// them as any other. Its "wheelset k" is any such body's index.
 #pragma once
 
 #include <array>

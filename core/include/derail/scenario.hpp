@@ -42,11 +42,12 @@ struct SimulationSpec {
   // form where that is provably the exact distance or depth, GJK for the
   // rest (docs/model.md "The narrow phase").
   std::string narrow_phase = "gjk";
-  // How the wheelsets' pairs with the held track (slab, sleepers, clamps,
-  // rails, DCP walls, the device) are found: "broadphase", Bullet's
-  // broadphase and pair cache, as every other pair; "station", from the
-  // wheelset's place along the track, without them (core/src/track_pairs.hpp,
-  // docs/model.md "The narrow phase"). The same contacts, not the same bytes.
+  // How the pairs of the wheelsets (and the vehicle's other compound
+  // bodies) with the held track (slab, sleepers, clamps, rails, DCP walls,
+  // the device) are found: "broadphase", Bullet's broadphase and pair
+  // cache, as every other pair; "station", from the body's place along the
+  // track, without them (core/src/track_pairs.hpp, docs/model.md "The
+  // wheelsets' track pairs"). The same contacts, not the same bytes.
   std::string track_pairs = "broadphase";
 };
 
