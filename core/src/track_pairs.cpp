@@ -45,7 +45,7 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
   const auto* compound = static_cast<const btCompoundShape*>(body.getCollisionShape());
   const btTransform& world = body.getWorldTransform();
   const int n = compound->getNumChildShapes();
-  if (n > kMaxChildren) throw std::length_error("TrackPairs: a wheelset of more than 8 child shapes");
+  if (n > kMaxChildren) throw std::length_error("TrackPairs: a body of more than 8 child shapes");
   // The children's poses and boxes, once a pair needs them (a wheelset on
   // its rails mostly has none to process).
   bool children_known = false;

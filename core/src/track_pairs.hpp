@@ -48,6 +48,10 @@ class TrackPairs {
     bool may_touch = true;
   };
 
+  // The most child shapes a body may have (a wheelset has five; the world
+  // leaves a body of more to Bullet's broadphase).
+  static constexpr int kMaxChildren = 8;
+
   TrackPairs(btCollisionDispatcher& dispatcher, int wheelsets);
   ~TrackPairs();  // frees every child algorithm, and so its manifold
   TrackPairs(const TrackPairs&) = delete;
@@ -73,7 +77,6 @@ class TrackPairs {
   int live_pairs() const;  // pairs holding a child algorithm (for tests)
 
  private:
-  static constexpr int kMaxChildren = 8;  // a wheelset has five (world_build.cpp)
   struct Pair {
     const btCollisionObject* object = nullptr;
     std::array<btCollisionAlgorithm*, kMaxChildren> child{};  // per child shape of the wheelset

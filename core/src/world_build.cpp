@@ -789,7 +789,9 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
     for (const BodyId& w : wheelsets) station_bodies.push_back({w.index, -1});
     for (std::size_t i = 0; i < rigid.size(); ++i) {
       btRigidBody& b = *rigid[i];
-      if (b.getBroadphaseHandle()->m_collisionFilterGroup == group::vehicle && b.getCollisionShape()->isCompound())
+      const auto* shape = b.getCollisionShape();
+      if (b.getBroadphaseHandle()->m_collisionFilterGroup == group::vehicle && shape->isCompound() &&
+          static_cast<const btCompoundShape*>(shape)->getNumChildShapes() <= TrackPairs::kMaxChildren)
         station_bodies.push_back({int(i), group::vehicle_mask & ~group::loose});
     }
     track_pairs = std::make_unique<TrackPairs>(*dispatcher, int(station_bodies.size()));
