@@ -163,3 +163,16 @@ TEST(TrackPairs, TheWagonOntoTheDcpStaysBoundedAndContained) {
     EXPECT_LT(std::abs(w.state({int(&b - w.bodies().data())}).position.y()), 0.68 - 0.40 + 0.1) << b.name;
   }
 }
+
+// The KTX-like train derailed at 300 km/h without a DCP, its pairs found
+// from the stations: its wheels break sleepers out (loose bodies, whose
+// pairs with the wheelsets and frames are the station pairs' too, sharing
+// their islands), and the run stays bounded (no 1 ms sample gains 1 % of
+// the energy) through them.
+TEST(TrackPairs, LooseSleepersStruckByTheStationPairsStayBounded) {
+  derail::World w(derail::test::load("ktx-like-300kmh-nodcp.yaml", {{"simulation.track_pairs", "station"},
+                                                                    {"simulation.narrow_phase", "closed_form"},
+                                                                    {"contact.method", "table"}}));
+  derail::test::expect_bounded_derailment(w, 1.6);
+  EXPECT_GT(w.sleepers_broken(), 0);
+}
