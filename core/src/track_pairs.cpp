@@ -11,8 +11,8 @@
 
 namespace derail {
 
-TrackPairs::TrackPairs(btCollisionDispatcher& dispatcher, int wheelsets)
-    : dispatcher_(dispatcher), pairs_(std::size_t(wheelsets)), local_boxes_(std::size_t(wheelsets)) {}
+TrackPairs::TrackPairs(btCollisionDispatcher& dispatcher, int bodies)
+    : dispatcher_(dispatcher), pairs_(std::size_t(bodies)), local_boxes_(std::size_t(bodies)) {}
 
 TrackPairs::~TrackPairs() {
   for (std::vector<Pair>& pairs : pairs_)
@@ -60,7 +60,7 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
     children_known = true;
   };
 
-  // The children's boxes in the wheelset's frame (its compound tree's
+  // The children's boxes in the body's frame (its compound tree's
   // leaves) never change: found once.
   std::vector<std::array<btVector3, 2>>& local = local_boxes_[std::size_t(k)];
   if (int(local.size()) != n) {
@@ -74,7 +74,7 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
   next_.clear();
   const btCollisionObjectWrapper body_wrap(nullptr, compound, &body, world, -1, -1);
   for (const Candidate& c : candidates) {
-    // Its pair, if one lives (a handful per wheelset: a linear search).
+    // Its pair, if one lives (a handful per body: a linear search).
     std::size_t at = 0;
     while (at < pairs.size() && (taken_[at] || pairs[at].object != c.object)) ++at;
     const bool paired = at < pairs.size();
@@ -126,7 +126,7 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
         }
         continue;
       }
-      // Bullet's second test: the object's box in the wheelset's frame
+      // Bullet's second test: the object's box in the body's frame
       // against the child's there (its compound tree's leaf), once needed.
       if (!local_known) {
         c.object->getCollisionShape()->getAabb(world.inverse() * c.object->getWorldTransform(), local_lo, local_hi);

@@ -14,7 +14,7 @@
 // narrow_phase: closed_form, the closed forms), a child algorithm made when
 // its box first meets and freed when it no longer does. The manifolds are
 // the dispatcher's, so the solver, the impact law and the seam filter see
-// them as any other. Its "wheelset k" is any such body's index.
+// them as any other. Its bodies are numbered 0 … n-1 by the world.
 #pragma once
 
 #include <array>
@@ -39,7 +39,7 @@ inline bool boxes_meet(const btVector3& a_lo, const btVector3& a_hi, const btVec
 
 class TrackPairs {
  public:
-  // A track object that may meet a wheelset this step: its box (the
+  // A track object that may meet a body this step: its box (the
   // shape's, margin included, as Bullet's compound algorithm tests it) and
   // whether the world says it can touch now (World::Impl::reach).
   struct Candidate {
@@ -52,13 +52,13 @@ class TrackPairs {
   // leaves a body of more to Bullet's broadphase).
   static constexpr int kMaxChildren = 8;
 
-  TrackPairs(btCollisionDispatcher& dispatcher, int wheelsets);
+  TrackPairs(btCollisionDispatcher& dispatcher, int bodies);
   ~TrackPairs();  // frees every child algorithm, and so its manifold
   TrackPairs(const TrackPairs&) = delete;
   TrackPairs& operator=(const TrackPairs&) = delete;
 
-  // Wheelset `k`'s pairs this step, its body a compound of convex shapes
-  // with the box [lo, hi] (its shape's), `candidates` in a fixed order (the
+  // Body `k`'s pairs this step, a compound of at most kMaxChildren convex
+  // shapes with the box [lo, hi] (its shape's), `candidates` in a fixed order (the
   // same objects in the same order from step to step). A pair with no
   // candidate this step ends. A candidate that cannot touch is not
   // processed while its pair holds no point.
@@ -68,7 +68,7 @@ class TrackPairs {
   // Ends every pair with `object` (a sleeper broken loose, out of the world).
   void forget(const btCollisionObject* object);
 
-  // Whether wheelset k and `object` have a pair (it holds a child algorithm).
+  // Whether body k and `object` have a pair (it holds a child algorithm).
   bool paired(int k, const btCollisionObject* object) const {
     for (const Pair& p : pairs_[std::size_t(k)])
       if (p.object == object) return true;
@@ -79,10 +79,10 @@ class TrackPairs {
  private:
   struct Pair {
     const btCollisionObject* object = nullptr;
-    std::array<btCollisionAlgorithm*, kMaxChildren> child{};  // per child shape of the wheelset
+    std::array<btCollisionAlgorithm*, kMaxChildren> child{};  // per child shape of the body
     int live = 0;
   };
-  struct Child {  // a wheelset's child shape this step
+  struct Child {  // a body's child shape this step
     btTransform world;
     btVector3 lo, hi;  // its box in the world
   };
@@ -90,8 +90,8 @@ class TrackPairs {
   void end(Pair& pair);
 
   btCollisionDispatcher& dispatcher_;
-  std::vector<std::vector<Pair>> pairs_;  // per wheelset, in its candidates' order
-  // Per wheelset, its children's boxes in its own frame (found once).
+  std::vector<std::vector<Pair>> pairs_;  // per body, in its candidates' order
+  // Per body, its children's boxes in its own frame (found once).
   std::vector<std::vector<std::array<btVector3, 2>>> local_boxes_;
   // Per call, kept to spare allocations: the children's poses and boxes,
   // the pairs carried over, and a pair's manifolds.
