@@ -345,7 +345,7 @@ class DerailDynamicsWorld : public btDiscreteDynamicsWorld {
     }
   }
   // Pairs of bodies outside the broadphase that share an island this step
-  // (a wheelset and a loose sleeper whose boxes meet), as Bullet's
+  // (a station body and a loose sleeper whose boxes meet), as Bullet's
   // broadphase pairs unite theirs.
   std::vector<std::pair<const btCollisionObject*, const btCollisionObject*>> united;
   void detect_collisions() {
@@ -454,9 +454,9 @@ struct World::Impl {
   std::vector<int> track_by_x0;           // track object indices by x0 (then index)
   double longest_track_piece = 0;         // [m] largest x1 - x0
   std::vector<int> track_in_world;        // indices now in the world, in track_by_x0 order
-  // simulation.track_pairs: station: the wheelsets' pairs with the held
-  // track (freed before the dispatcher), each object's box, and one
-  // wheelset's candidates of the step (world_track_pairs.cpp).
+  // simulation.track_pairs: station: the station bodies' pairs with the
+  // held track (freed before the dispatcher), each object's box, and one
+  // body's candidates of the step (world_track_pairs.cpp).
   std::unique_ptr<TrackPairs> track_pairs;
   // The bodies whose track pairs are TrackPairs': the wheelsets (their
   // index k first, in order: mask -1, wheelset_track_mask(k)), then the
@@ -470,7 +470,7 @@ struct World::Impl {
   std::vector<TrackPairs::Candidate> track_candidates;
   // The track objects by x0 in two lists, pieces up to kShortPiece long
   // (sleepers, clamps) and longer (slab, rails, walls), each with its
-  // longest: a wheelset's search reaches back only as far as its list's
+  // longest: a body's search reaches back only as far as its list's
   // pieces are long.
   static constexpr double kShortPiece = 1.0;  // [m]
   struct PieceIndex {
@@ -478,7 +478,7 @@ struct World::Impl {
     double longest = 0;
   };
   std::array<PieceIndex, 2> pieces;
-  // Per wheelset, the held pieces near it: those whose boxes meet its box
+  // Per station body, the held pieces near it: those whose boxes meet its box
   // fattened by kNearMargin, in the lists' order, and whether each can
   // touch it, found again only when its box leaves the fattened one, its
   // mask changes, or the track in the world does (track_epoch), as a
