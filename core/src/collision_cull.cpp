@@ -469,17 +469,8 @@ class LeanCompoundAlgorithm : public btCompoundCollisionAlgorithm {
     if (n == 0) return;
 
     // Every child manifold's points refreshed first, as Bullet does.
-    for (int i = 0; i < n; ++i) {
-      if (!m_childCollisionAlgorithms[i]) continue;
-      manifolds_.resize(0);
-      m_childCollisionAlgorithms[i]->getAllContactManifolds(manifolds_);
-      for (int m = 0; m < manifolds_.size(); ++m)
-        if (manifolds_[m]->getNumContacts()) {
-          result->setPersistentManifold(manifolds_[m]);
-          result->refreshContactPoints();
-          result->setPersistentManifold(nullptr);
-        }
-    }
+    for (int i = 0; i < n; ++i)
+      if (m_childCollisionAlgorithms[i]) CollisionCull::refresh_child_points(*m_childCollisionAlgorithms[i], *result);
 
     const btTransform& compound_world = compound_wrap->getWorldTransform();
     const std::vector<CompoundChildren::Child>& children = children_->of(*compound, compound_world);
@@ -573,7 +564,6 @@ class LeanCompoundAlgorithm : public btCompoundCollisionAlgorithm {
   const btCollisionObject* compound_object_ = nullptr;  // known from the first call (Bullet's own)
   CompoundChildren* children_ = nullptr;                // its entry in cache_
   int live_ = 0;                                        // child algorithms alive
-  btManifoldArray manifolds_;
   std::vector<const btDbvtNode*> leaves_;
   int leaves_revision_ = -1;
   btTransform other_pose_;  // the other object's pose its box was computed for
@@ -607,6 +597,18 @@ CollisionCull::CollisionCull() : impl_(std::make_unique<Impl>()) {
 }
 
 CollisionCull::~CollisionCull() = default;
+
+void CollisionCull::refresh_child_points(btCollisionAlgorithm& child, btManifoldResult& result) {
+  static thread_local btManifoldArray manifolds;  // kept: no allocation per call
+  manifolds.resize(0);
+  child.getAllContactManifolds(manifolds);
+  for (int m = 0; m < manifolds.size(); ++m)
+    if (manifolds[m]->getNumContacts()) {
+      result.setPersistentManifold(manifolds[m]);
+      result.refreshContactPoints();
+      result.setPersistentManifold(nullptr);
+    }
+}
 
 bool CollisionCull::compound_idle(const btBroadphasePair& pair) {
   const btCollisionAlgorithm* a = pair.m_algorithm;

@@ -21,7 +21,9 @@
 
 #include "derail/cylinder_cull.hpp"
 
+class btCollisionAlgorithm;
 class btCollisionDispatcher;
+class btManifoldResult;
 struct btBroadphasePair;
 
 namespace derail {
@@ -52,6 +54,11 @@ class CollisionCull {
   // such a pair creates, refreshes and frees nothing, so skipping it
   // changes no contact (SeamlessDispatcher::nothing_to_do).
   static bool compound_idle(const btBroadphasePair& pair);
+
+  // A compound pair's first step, as Bullet's compound algorithm takes it:
+  // the points of every manifold of a child algorithm refreshed through
+  // `result` (derail's compound algorithm and TrackPairs share it).
+  static void refresh_child_points(btCollisionAlgorithm& child, btManifoldResult& result);
 
  private:
   struct Impl;

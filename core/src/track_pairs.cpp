@@ -1,5 +1,7 @@
 #include "track_pairs.hpp"
 
+#include "collision_cull.hpp"
+
 #include <stdexcept>
 #include <utility>
 
@@ -19,13 +21,15 @@ TrackPairs::~TrackPairs() {
     for (Pair& p : pairs) end(p);
 }
 
+void TrackPairs::free(btCollisionAlgorithm*& a) {
+  a->~btCollisionAlgorithm();
+  dispatcher_.freeCollisionAlgorithm(a);
+  a = nullptr;
+}
+
 void TrackPairs::end(Pair& pair) {
-  for (btCollisionAlgorithm*& a : pair.child) {
-    if (!a) continue;
-    a->~btCollisionAlgorithm();
-    dispatcher_.freeCollisionAlgorithm(a);
-    a = nullptr;
-  }
+  for (btCollisionAlgorithm*& a : pair.child)
+    if (a) free(a);
   pair.live = 0;
 }
 
@@ -102,26 +106,15 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
     btVector3 local_lo, local_hi;
     btManifoldResult result(&body_wrap, &object_wrap);
     // Every child manifold's points refreshed first, as Bullet does.
-    for (btCollisionAlgorithm* a : pair.child) {
-      if (!a) continue;
-      manifolds_.resize(0);
-      a->getAllContactManifolds(manifolds_);
-      for (int m = 0; m < manifolds_.size(); ++m)
-        if (manifolds_[m]->getNumContacts()) {
-          result.setPersistentManifold(manifolds_[m]);
-          result.refreshContactPoints();
-          result.setPersistentManifold(nullptr);
-        }
-    }
+    for (btCollisionAlgorithm* a : pair.child)
+      if (a) CollisionCull::refresh_child_points(*a, result);
     for (int i = 0; i < n; ++i) {
       const Child& child = children_[std::size_t(i)];
       btCollisionAlgorithm*& a = pair.child[std::size_t(i)];
       if (!boxes_meet(child.lo, child.hi, c.lo, c.hi)) {
         // A child whose box no longer meets the object's loses its algorithm.
         if (a) {
-          a->~btCollisionAlgorithm();
-          dispatcher_.freeCollisionAlgorithm(a);
-          a = nullptr;
+          free(a);
           --pair.live;
         }
         continue;

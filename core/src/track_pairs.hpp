@@ -87,6 +87,7 @@ class TrackPairs {
     btVector3 lo, hi;  // its box in the world
   };
   bool holds_points(const Pair& pair);
+  void free(btCollisionAlgorithm*& algorithm);  // destroyed, its memory back to the dispatcher, null
   void end(Pair& pair);
 
   btCollisionDispatcher& dispatcher_;

@@ -795,6 +795,8 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
         station_bodies.push_back({int(i), group::vehicle_mask & ~group::loose});
     }
     track_pairs = std::make_unique<TrackPairs>(*dispatcher, int(station_bodies.size()));
+    near_track.resize(station_bodies.size());
+    station_body_hint.assign(station_bodies.size(), -1.0);
     for (const StationBody& sb : station_bodies) dynamics->drop_from_broadphase(*rigid[size_t(sb.body)]);
   }
   update_track_window();

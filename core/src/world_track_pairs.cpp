@@ -12,8 +12,6 @@ namespace derail {
 void World::Impl::process_track_pairs(const btDispatcherInfo& info) {
   using Reach = SeamlessDispatcher::Reach;
   dynamics->united.clear();
-  near_track.resize(station_bodies.size());
-  station_body_hint.resize(station_bodies.size(), -1.0);
   for (std::size_t k = 0; k < station_bodies.size(); ++k) {
     const bool wheelset = k < wheelsets.size();
     const btRigidBody& body = *rigid[size_t(station_bodies[k].body)];
