@@ -332,9 +332,10 @@ struct RimSlope {
 // stationary points are the roots of
 // g = w . dw/dx = a1 cos x + b1 sin x + a2 cos 2x + b2 sin 2x. The rim is
 // cut into 32 arcs; an arc is skipped where the distance (whose slope is at
-// most |pu| + |pv|) cannot come within reach, and split until g is monotone
-// on it (|g'| exceeds the bound of |g''| times its width), where it has at
-// most one root, found by regula falsi (Illinois) when g changes sign.
+// most |pu| + |pv|) cannot come within reach, or where |g| is too large to
+// fall to zero within it, and split until g is monotone on it (|g'| exceeds
+// the bound of |g''| times its width), where it has at most one root, found
+// by regula falsi (Illinois) when g changes sign.
 template <class Each>
 void rim_line_stationary(const RimAcrossLine& rim, double reach, Each&& each) {
   constexpr int kArcs = 32;
@@ -360,7 +361,8 @@ void rim_line_stationary(const RimAcrossLine& rim, double reach, Each&& each) {
     while (top > 0) {
       const Arc arc = stack[size_t(--top)];
       double g_from = g(arc.from), g_to = g(arc.to);
-      if (std::abs(dg(arc.from)) > curvature * arc.width) {
+      const double dg_from = dg(arc.from);
+      if (std::abs(dg_from) > curvature * arc.width) {
         if (g_from * g_to > 0) continue;
         // One root: regula falsi on the chord's parameter (the point
         // normalize((1 - l) from + l to) runs monotonically over the arc).
@@ -383,6 +385,11 @@ void rim_line_stationary(const RimAcrossLine& rim, double reach, Each&& each) {
           }
         }
         each(at);
+      } else if (std::abs(g_from) > (std::abs(dg_from) + 0.5 * curvature * arc.width) * arc.width + 1e-12 * curvature) {
+        // No root: |g| cannot fall from its value at `from` to zero within
+        // the arc (Taylor's bound, round-off spared). Without this, an
+        // extremum of g away from zero was split down to a point.
+        continue;
       } else if (arc.width < 1e-9 || top + 2 > int(stack.size())) {
         each(arc.from);  // a double root, or as good as one: the arc is a point
       } else {
