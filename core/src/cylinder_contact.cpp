@@ -293,13 +293,6 @@ std::optional<CylinderBoxContact> apart_contact(const Eigen::Vector3d& box_core,
 
 // --- cores overlapping: the least overlap over every direction where it can be least ---
 
-// How far the cylinder's core must move along u (unit, out of the box) to
-// part it from the box's core; negative: they are that far apart across u.
-double overlap_along(const Eigen::Vector3d& u, const Eigen::Vector3d& box_core, const Eigen::Vector3d& centre,
-                     const Eigen::Vector3d& axis, double radius, double half_height) {
-  return box_highest(u, box_core) - cylinder_lowest(u, centre, axis, radius, half_height);
-}
-
 // 32 points evenly round the unit circle, as (cos x, sin x).
 const std::array<Eigen::Vector2d, 32>& ring_of_32() {
   static const std::array<Eigen::Vector2d, 32> ring = [] {
@@ -351,11 +344,14 @@ void rim_line_stationary(const RimAcrossLine& rim, double reach, Each&& each) {
     double width;  // [rad]
   };
   std::array<Arc, 64> stack;
+  std::array<double, kArcs + 1> ring_distance;  // each ring point's, once
+  for (int n = 0; n < kArcs; ++n) ring_distance[size_t(n)] = distance(kRing[size_t(n)]);
+  ring_distance[kArcs] = ring_distance[0];
   for (int n = 0; n < kArcs; ++n) {
     const Eigen::Vector2d& from = kRing[size_t(n)];
     const Eigen::Vector2d& to = kRing[size_t((n + 1) % kArcs)];
     const double width = 2 * M_PI / kArcs;
-    if (0.5 * (distance(from) + distance(to)) - 0.5 * slope * width > reach) continue;
+    if (0.5 * (ring_distance[size_t(n)] + ring_distance[size_t(n + 1)]) - 0.5 * slope * width > reach) continue;
     int top = 0;
     stack[size_t(top++)] = {from, to, width};
     while (top > 0) {
@@ -426,10 +422,18 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
   auto consider = [&](const Eigen::Vector3d& direction, CylinderBoxContact::Feature f) {
     const double length = direction.norm();
     if (!(length > 1e-12)) return;
+    // The overlap along u (unit, out of the box): how far the cylinder's
+    // core must move along it to part it from the box's core, negative when
+    // they are that far apart across u; box_highest(u) -
+    // cylinder_lowest(u), for u and -u at once (every term but u . centre
+    // is the same, and negating is exact, so each is the same to the bit).
+    const Eigen::Vector3d u = direction / length;
+    const double along = u.dot(axis);
+    const double high = box_highest(u, box_core), across = radius * (u - along * axis).norm();
+    const double towards = u.dot(centre);
     for (double sign : {1.0, -1.0}) {
-      const Eigen::Vector3d u = sign * direction / length;
-      const double d = overlap_along(u, box_core, centre, axis, radius, half_height);
-      if (d < depth) depth = d, best = u, feature = f;
+      const double d = high - (sign * towards - half_height * std::abs(along) - across);
+      if (d < depth) depth = d, best = sign * u, feature = f;
     }
   };
   for (int i = 0; i < 3; ++i) consider(Eigen::Vector3d::Unit(i), CylinderBoxContact::Feature::face);
