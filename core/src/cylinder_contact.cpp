@@ -145,17 +145,23 @@ std::optional<Eigen::Vector2d> rim_nearest_line(const RimAcrossLine& rim) {
 // face and its side at that point. The plane across that
 // direction then supports both cores, so their distance is exact, and the
 // rounded shapes' distance is that less both margins.
+std::optional<Eigen::Vector2d> rim_point_nearest_line(const RimAcrossLine& rim);
+
 std::optional<CylinderBoxContact> rim_edge_contact(const Edge& edge, double end, const Eigen::Vector3d& box_core,
                                                    double box_margin, const Eigen::Vector3d& centre,
                                                    const Eigen::Vector3d& axis, double radius, double half_height,
-                                                   double cylinder_margin, bool* core_inside = nullptr) {
+                                                   double cylinder_margin, bool* core_inside = nullptr,
+                                                   bool bracketed = false) {
   const int k = edge.k, i = edge.i, j = edge.j;
   const Eigen::Vector3d& side = edge.side;
   const Eigen::Vector3d& mid = edge.mid;
   const Eigen::Vector3d rim_centre = centre + end * half_height * axis;
   const auto uv = across_axis(axis);
   const Eigen::Vector3d &u = uv[0], &v = uv[1];
-  const std::optional<Eigen::Vector2d> nearest = rim_nearest_line(rim_across_line(edge, rim_centre, radius, uv));
+  // (bracketed: where Newton from the 16 starts leaves the minimum, as on a
+  // rim seen edge-on, the bracketed search finds it.)
+  const RimAcrossLine rim = rim_across_line(edge, rim_centre, radius, uv);
+  const std::optional<Eigen::Vector2d> nearest = bracketed ? rim_point_nearest_line(rim) : rim_nearest_line(rim);
   if (!nearest) return std::nullopt;
   const Eigen::Vector2d& angle = *nearest;
   const Eigen::Vector3d radial = angle.x() * u + angle.y() * v;
@@ -441,13 +447,16 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
   for (int k = 0; k < 3; ++k) consider(Eigen::Vector3d::Unit(k).cross(axis), CylinderBoxContact::Feature::edge);
   if (!(depth > 0)) return std::nullopt;
   // Vertices within the depth of the cylinder's surface.
+  bool vertex_inside = false;  // a box vertex in the cylinder's core: a common point
   for (int corner = 0; corner < 8; ++corner) {
     const Eigen::Vector3d v = vertex_of(corner, box_core);
     const Eigen::Vector3d w = v - centre;
     const double along = w.dot(axis);
     const Eigen::Vector3d across = w - along * axis;
     const double out = across.norm();
-    const double to_surface = (out <= radius && std::abs(along) <= half_height)
+    const bool inside = out <= radius && std::abs(along) <= half_height;
+    vertex_inside = vertex_inside || inside;
+    const double to_surface = inside
                                   ? std::min(radius - out, half_height - std::abs(along))
                                   : (v - nearest_on_cylinder(v, centre, axis, radius, half_height)).norm();
     if (to_surface > depth) continue;
@@ -499,13 +508,60 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
   const bool cylinder_point_in_box = (deepest.cwiseAbs() - box_core).maxCoeff() < 0;
   const bool box_point_in_cylinder =
       (furthest - nearest_on_cylinder(furthest, centre, axis, radius, half_height)).squaredNorm() == 0;
-  if (!cylinder_point_in_box && !box_point_in_cylinder) return std::nullopt;
+  if (!cylinder_point_in_box && !box_point_in_cylinder) {
+    // Other common points, tried only here (a wheel's side face pressed
+    // on a wall's or a clamp's arris, whose deepest point lies beyond the
+    // box): a box vertex in the cylinder's core; the box's point nearest
+    // the cylinder's centre in it; the box's centre in it, or the
+    // cylinder's point nearest that centre, or its own centre, in the box.
+    const Eigen::Vector3d clamped = centre.cwiseMax(-box_core).cwiseMin(box_core);
+    const Eigen::Vector3d nearest_origin =
+        nearest_on_cylinder(Eigen::Vector3d::Zero(), centre, axis, radius, half_height);
+    const bool common =
+        vertex_inside ||
+        (clamped - nearest_on_cylinder(clamped, centre, axis, radius, half_height)).squaredNorm() == 0 ||
+        nearest_origin.squaredNorm() == 0 || (nearest_origin.cwiseAbs() - box_core).maxCoeff() < 0 ||
+        (centre.cwiseAbs() - box_core).maxCoeff() < 0;
+    if (!common) return std::nullopt;
+  }
   CylinderBoxContact c;
   c.feature = feature;
   c.distance = -depth - cylinder_margin - box_margin;
   c.normal = best;
   c.on_box = furthest + box_margin * best;
   return c;
+}
+
+// Last, where the features above give nothing: the cylinder's side on each
+// of the twelve edges, each vertex, and each rim on each edge, each
+// certified as above, so that any one found is exact. An axle lying
+// across a wall's top meets it here: Bullet's support point (an end of
+// the axle) lies beyond the face, the arris it crosses need not be one
+// turned towards its centre, nor the nearest vertex's.
+std::optional<CylinderBoxContact> any_feature_contact(const Eigen::Vector3d& box_core, double box_margin,
+                                                      const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                                                      double radius, double half_height, double cylinder_margin) {
+  std::array<Edge, 12> edges;
+  for (int k = 0; k < 3; ++k)
+    for (int signs = 0; signs < 4; ++signs) {
+      Eigen::Vector3d sides = Eigen::Vector3d::Zero();
+      sides[(k + 1) % 3] = (signs & 1) ? 1.0 : -1.0;
+      sides[(k + 2) % 3] = (signs & 2) ? 1.0 : -1.0;
+      edges[size_t(4 * k + signs)] = edge_along(k, box_core, sides);
+    }
+  for (const Edge& edge : edges)
+    if (auto c = edge_contact(edge, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin))
+      return c;
+  for (int corner = 0; corner < 8; ++corner)
+    if (auto c = vertex_contact(vertex_of(corner, box_core), box_core, box_margin, centre, axis, radius,
+                                half_height, cylinder_margin))
+      return c;
+  for (const Edge& edge : edges)
+    for (double end : {1.0, -1.0})
+      if (auto c = rim_edge_contact(edge, end, box_core, box_margin, centre, axis, radius, half_height,
+                                    cylinder_margin, nullptr, true))
+        return c;
+  return std::nullopt;
 }
 
 // --- a cylinder on a prism along x ---
@@ -783,7 +839,8 @@ std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& bo
   }
   if (!overlapping)
     if (auto c = apart_contact(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin)) return c;
-  return deepest_overlap(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin);
+  if (auto c = deepest_overlap(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin)) return c;
+  return any_feature_contact(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin);
 }
 
 }  // namespace derail

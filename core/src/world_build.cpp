@@ -747,6 +747,12 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   if (crushing) dispatcher->solver_ignores = &World::Impl::impact_pair;
   dispatcher->reach = [this](const btCollisionObject* a, const btCollisionObject* b) { return reach(a, b); };
   broadphase = std::make_unique<btDbvtBroadphase>();
+  // With station pairs Bullet's broadphase keeps the track for the few
+  // bodies it still pairs. Each piece the track window adds restarts its
+  // rebalancing of the static tree (m_fupdates: 1 % of the leaves a step),
+  // so the window kept it rebalancing always; one pass a step finds the
+  // same overlapping pairs (the tree's shape orders them only).
+  if (s.simulation.track_pairs == "station") broadphase->m_fupdates = 0;
   solver = std::make_unique<btSequentialImpulseConstraintSolver>();
   dynamics = std::make_unique<DerailDynamicsWorld>(dispatcher.get(), broadphase.get(),
                                                    solver.get(), collision_config.get());

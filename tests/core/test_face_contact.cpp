@@ -370,6 +370,121 @@ TEST(FaceContact, ASleepersCornerInAFlangesRimComesOutOverAnEdge) {
   EXPECT_LT(least, diagonal - 1e-4);
 }
 
+// What the checks above hold the closed form's answer to, once it is
+// given: apart, its points on both rounded surfaces and the planes across
+// its normal as far apart; pressed in, moving out by its depth parts the
+// shapes (Bullet's GJK) and, where `brute` asks, it is no deeper than the
+// brute-force least overlap. Returns how far it is from the bound it meets.
+double expect_exact(const Case& c, const derail::CylinderBoxContact& mine, bool brute, int trial) {
+  const Cores k = cores_of(c);
+  if (mine.distance >= 0) {
+    const Eigen::Vector3d on_cylinder = mine.on_box + mine.distance * mine.normal;
+    EXPECT_NEAR(from_box_core(k, mine.on_box), kMargin, 1e-9) << "trial " << trial;
+    EXPECT_NEAR(from_cylinder_core(k, on_cylinder), kMargin, 1e-9) << "trial " << trial;
+    const double bound = sampled_separation(k, mine.normal) - 2 * kMargin;
+    EXPECT_NEAR(bound, mine.distance, 1e-8) << "trial " << trial;
+    return std::abs(bound - mine.distance);
+  }
+  Case moved = c;
+  moved.cylinder.origin += (-mine.distance + 1e-6) * mine.normal;
+  double parted = 0;
+  Eigen::Vector3d ignored;
+  EXPECT_TRUE(bullet_contact(moved, &parted, &ignored));
+  EXPECT_GT(parted, 0.5e-6) << "trial " << trial;
+  if (!brute) return 0;
+  const double least = least_overlap(k), found = -mine.distance - 2 * kMargin;
+  EXPECT_LT(found, least + 1e-9) << "trial " << trial;
+  return std::max(0.0, found - least);
+}
+
+// An axle lying across a wall's top, rolled and yawed a little (its ends
+// 11 mm higher or lower at most), its middle from 5 mm above to 20 mm
+// pressed in. Bullet's support point towards the top (an end of the axle)
+// lies beyond the face, and the arris the axle crosses is not always one
+// turned towards its centre: the closed form's last resort (every edge,
+// vertex and rim, each certified) answers each, as exactly as the general
+// cases above.
+TEST(FaceContact, AnAxleAcrossAWallsTopIsAnsweredExactly) {
+  Rng rng{77};
+  int apart = 0, pressed = 0;
+  double worst = 0;
+  const int trials = 200;
+  for (int trial = 0; trial < trials; ++trial) {
+    Case c;
+    c.radius = 0.085, c.half_height = 1.1;
+    c.box_half = Eigen::Vector3d(2.5, 0.4, 0.3);
+    c.cylinder.rotation = rotation(rng(-0.05, 0.05), rng(-0.01, 0.01), rng(-3.2, 3.2));
+    const double depth = rng(-0.005, 0.02);
+    c.cylinder.origin = Eigen::Vector3d(rng(-2, 2), rng(-0.3, 0.3), c.box_half.z() + c.radius - depth);
+    const std::optional<derail::CylinderBoxContact> mine = closed_form(c);
+    ASSERT_TRUE(mine) << "trial " << trial;
+    (mine->distance >= 0 ? apart : pressed) += 1;
+    worst = std::max(worst, expect_exact(c, *mine, mine->distance < 0 && pressed <= 20, trial));
+  }
+  std::printf("an axle across a wall's top: all %d answered (%d apart, %d pressed in), within %.2g m\n", trials,
+              apart, pressed, worst);
+  EXPECT_GT(apart, 20);
+  EXPECT_GT(pressed, 100);
+}
+
+// Contacts that ktx-like-300kmh-dcp1 (closed_form) met and that, before the
+// last resort and the further common points, went to GJK and EPA: a flange's
+// rim just off a narrow strip's arris (seen edge-on, where Newton from 16
+// starts leaves the minimum), a wheel's side face leaning on a wall's arris,
+// a tread or a flange pressed on a rail clamp. Each recorded state (box core
+// half extents; cylinder centre, axis, core radius and half height, in the
+// box's frame; margins 2 mm) and 20 others about it (the centre moved by up
+// to 2 mm, the axis turned by up to 5 mrad) are answered, exactly.
+TEST(FaceContact, ContactsADerailmentMetAreAnsweredExactly) {
+  struct Recorded {
+    double box[3], centre[3], axis[3], r, h;
+  };
+  const Recorded recorded[] = {
+      {{4.348, 0.048, 0.023}, {0.49860891381737815, 0.051924088037682004, 0.50885786217680073},
+       {-0.0055771191334434162, 0.99902262631106553, 0.043848464747496638}, 0.486, 0.0105},
+      {{4.348, 0.048, 0.023}, {-0.66846450443179606, 0.055086249802699938, 0.5072331831876874},
+       {-0.023018345953939898, 0.99881892264396599, 0.042789198612405613}, 0.486, 0.0105},
+      {{0.058, 0.028, 0.038}, {0.13076785683483649, 0.068402453084434267, 0.41873311589865569},
+       {-0.019527181882198243, 0.99712199237380794, 0.073255863193517096}, 0.458, 0.0655},
+      {{0.058, 0.028, 0.038}, {0.026511336845487676, 0.013626215492240079, 0.52010834056960131},
+       {-0.016842884630880198, 0.99802271870130721, 0.060555513319287005}, 0.486, 0.0105},
+      {{0.058, 0.028, 0.038}, {0.17712366706970784, 0.022695356200332251, 0.45513783032877264},
+       {0.0070061302152500619, 0.99976605614002023, 0.020463311795425525}, 0.486, 0.0105},
+      {{2.4867640449438206, 0.398, 0.299}, {-2.9617023508774878, -0.41042299733769433, 0.38363682024232854},
+       {0.0028158329240640092, 0.9999812536721715, 0.0054372225608160657}, 0.486, 0.0105},
+      {{2.4867640449438206, 0.398, 0.299}, {2.929003072252641, -0.47176634931937306, 0.38536790960344924},
+       {0.0028724044398629241, 0.99994783309065083, 0.0098020605000057881}, 0.458, 0.0655},
+      {{2.4867640449438206, 0.398, 0.299}, {2.2907704094033932, -0.42822796474454305, 0.57512296446411704},
+       {-0.00019804641048502131, 0.99313832810275338, -0.11694538054530892}, 0.458, 0.0655},
+  };
+  Rng rng{5};
+  int cases = 0, answered = 0, apart = 0;
+  double worst = 0;
+  for (const Recorded& rec : recorded)
+    for (int j = 0; j <= 20; ++j, ++cases) {
+      Case c;
+      c.box_half = Eigen::Vector3d(rec.box[0], rec.box[1], rec.box[2]) + Eigen::Vector3d::Constant(kMargin);
+      c.radius = rec.r + kMargin, c.half_height = rec.h + kMargin;
+      const double jitter = j == 0 ? 0 : 1;
+      c.cylinder.origin = Eigen::Vector3d(rec.centre[0], rec.centre[1], rec.centre[2]) +
+                          jitter * 0.002 * Eigen::Vector3d(rng(-1, 1), rng(-1, 1), rng(-1, 1));
+      const Eigen::Vector3d turn = jitter * 0.005 * Eigen::Vector3d(rng(-1, 1), rng(-1, 1), rng(-1, 1));
+      const Eigen::Vector3d axis =
+          (Eigen::Vector3d(rec.axis[0], rec.axis[1], rec.axis[2]) + turn).normalized();
+      const Eigen::Vector3d u = axis.unitOrthogonal();
+      c.cylinder.rotation.col(0) = u, c.cylinder.rotation.col(1) = axis, c.cylinder.rotation.col(2) = u.cross(axis);
+      const std::optional<derail::CylinderBoxContact> mine = closed_form(c);
+      if (!mine) continue;
+      ++answered;
+      apart += mine->distance >= 0;
+      worst = std::max(worst, expect_exact(c, *mine, j % 4 == 0, cases));
+    }
+  std::printf("recorded contacts and their neighbours: %d of %d answered (%d apart), within %.2g m\n", answered,
+              cases, apart, worst);
+  EXPECT_GE(answered, cases * 95 / 100);
+  EXPECT_GT(apart, 20);
+}
+
 // A sleeper's corner pressed 2 mm into a wheel's side face, square to it
 // and away from its rim: the way out is along the axis, by 2 mm.
 TEST(FaceContact, ASleepersCornerInAWheelsSideFace) {
