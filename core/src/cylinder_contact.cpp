@@ -156,6 +156,11 @@ std::optional<CylinderBoxContact> rim_edge_contact(const Edge& edge, double end,
   const Eigen::Vector3d& side = edge.side;
   const Eigen::Vector3d& mid = edge.mid;
   const Eigen::Vector3d rim_centre = centre + end * half_height * axis;
+  // The rim's extent along the edge: where it lies wholly beyond the
+  // edge's ends (by more than round-off), so does its point nearest the
+  // line, and nothing below holds (no contact, no point in the box).
+  const double along_edge = radius * std::sqrt(std::max(0.0, 1 - axis[k] * axis[k])) + 1e-12;
+  if (rim_centre[k] - along_edge > box_core[k] || rim_centre[k] + along_edge < -box_core[k]) return std::nullopt;
   const auto uv = across_axis(axis);
   const Eigen::Vector3d &u = uv[0], &v = uv[1];
   // (bracketed: where Newton from the 16 starts leaves the minimum, as on a

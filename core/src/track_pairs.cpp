@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include <BulletCollision/BroadphaseCollision/btBroadphaseProxy.h>
 #include <BulletCollision/BroadphaseCollision/btCollisionAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
 #include <BulletCollision/CollisionDispatch/btCollisionObject.h>
@@ -14,7 +15,8 @@
 namespace derail {
 
 TrackPairs::TrackPairs(btCollisionDispatcher& dispatcher, int bodies)
-    : dispatcher_(dispatcher), pairs_(std::size_t(bodies)), local_boxes_(std::size_t(bodies)) {}
+    : dispatcher_(dispatcher), pairs_(std::size_t(bodies)), ids_(std::size_t(bodies), -1),
+      local_boxes_(std::size_t(bodies)) {}
 
 TrackPairs::~TrackPairs() {
   for (std::vector<Pair>& pairs : pairs_)
@@ -46,9 +48,15 @@ bool TrackPairs::holds_points(const Pair& pair) {
 
 void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& lo, const btVector3& hi,
                          const std::vector<Candidate>& candidates, const btDispatcherInfo& info) {
-  const auto* compound = static_cast<const btCompoundShape*>(body.getCollisionShape());
+  // A single convex shape is processed as Bullet's convex pair: its one
+  // "child" is the body itself, its box the body's, with no refresh first
+  // and no second test in its own frame (its algorithm refreshes its own
+  // manifold).
+  const btCollisionShape* shape = body.getCollisionShape();
+  const bool single = !shape->isCompound();
+  const auto* compound = single ? nullptr : static_cast<const btCompoundShape*>(shape);
   const btTransform& world = body.getWorldTransform();
-  const int n = compound->getNumChildShapes();
+  const int n = single ? 1 : compound->getNumChildShapes();
   if (n > kMaxChildren) throw std::length_error("TrackPairs: a body of more than 8 child shapes");
   // The children's poses and boxes, once a pair needs them (a wheelset on
   // its rails mostly has none to process).
@@ -56,7 +64,8 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
   auto know_children = [&] {
     if (children_known) return;
     children_.resize(std::size_t(n));
-    for (int i = 0; i < n; ++i) {
+    if (single) children_[0] = {world, lo, hi};
+    for (int i = 0; i < n && !single; ++i) {
       Child& c = children_[std::size_t(i)];
       c.world = world * compound->getChildTransform(i);
       compound->getChildShape(i)->getAabb(c.world, c.lo, c.hi);
@@ -67,7 +76,7 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
   // The children's boxes in the body's frame (its compound tree's
   // leaves) never change: found once.
   std::vector<std::array<btVector3, 2>>& local = local_boxes_[std::size_t(k)];
-  if (int(local.size()) != n) {
+  if (!single && int(local.size()) != n) {
     local.resize(std::size_t(n));
     for (int i = 0; i < n; ++i)
       compound->getChildShape(i)->getAabb(compound->getChildTransform(i), local[std::size_t(i)][0],
@@ -76,7 +85,7 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
   std::vector<Pair>& pairs = pairs_[std::size_t(k)];
   taken_.assign(pairs.size(), 0);
   next_.clear();
-  const btCollisionObjectWrapper body_wrap(nullptr, compound, &body, world, -1, -1);
+  const btCollisionObjectWrapper body_wrap(nullptr, shape, &body, world, -1, -1);
   for (const Candidate& c : candidates) {
     // Its pair, if one lives (a handful per body: a linear search).
     std::size_t at = 0;
@@ -105,18 +114,35 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
     bool local_known = false;
     btVector3 local_lo, local_hi;
     btManifoldResult result(&body_wrap, &object_wrap);
-    // Every child manifold's points refreshed first, as Bullet does.
+    // Every child manifold's points refreshed first, as Bullet's compound
+    // algorithm does.
     for (btCollisionAlgorithm* a : pair.child)
-      if (a) CollisionCull::refresh_child_points(*a, result);
+      if (a && !single) CollisionCull::refresh_child_points(*a, result);
     for (int i = 0; i < n; ++i) {
       const Child& child = children_[std::size_t(i)];
       btCollisionAlgorithm*& a = pair.child[std::size_t(i)];
-      if (!boxes_meet(child.lo, child.hi, c.lo, c.hi)) {
-        // A child whose box no longer meets the object's loses its algorithm.
+      // A child whose box no longer meets the object's loses its algorithm;
+      // a single shape's keeps it while its manifold holds points (Bullet's
+      // broadphase pair outlives the boxes' meeting, and its algorithm
+      // refreshes them away as the shapes part).
+      if (!boxes_meet(child.lo, child.hi, c.lo, c.hi) && !(single && a && holds_points(pair))) {
         if (a) {
           free(a);
           --pair.live;
         }
+        continue;
+      }
+      if (single) {
+        const btBroadphaseProxy* handle = c.object->getBroadphaseHandle();
+        const bool object_first = handle && handle->m_uniqueId < ids_[std::size_t(k)];
+        const btCollisionObjectWrapper* first = object_first ? &object_wrap : &body_wrap;
+        const btCollisionObjectWrapper* second = object_first ? &body_wrap : &object_wrap;
+        if (!a) {
+          a = dispatcher_.findAlgorithm(first, second, nullptr, BT_CONTACT_POINT_ALGORITHMS);
+          ++pair.live;
+        }
+        btManifoldResult ordered(first, second);
+        a->processCollision(first, second, info, &ordered);
         continue;
       }
       // Bullet's second test: the object's box in the body's frame

@@ -1,6 +1,7 @@
-// The pairs of the wheelsets (and of the vehicle's other compound bodies)
-// with the held track, found from their stations instead of by Bullet's
-// broadphase (simulation.track_pairs: station).
+// The pairs of the wheelsets (and of the vehicle's other bodies: compounds
+// of up to 8 shapes, or single convex shapes) with the held track, found
+// from their stations instead of by Bullet's broadphase
+// (simulation.track_pairs: station).
 //
 // The held track is a fixed array of static boxes and prisms sorted along
 // the track (World::Impl::pieces), so the objects a body may meet follow
@@ -14,7 +15,12 @@
 // narrow_phase: closed_form, the closed forms), a child algorithm made when
 // its box first meets and freed when it no longer does. The manifolds are
 // the dispatcher's, so the solver, the impact law and the seam filter see
-// them as any other. Its bodies are numbered 0 … n-1 by the world.
+// them as any other. A body of one convex shape is processed as Bullet's
+// convex pair: its one algorithm, made when the boxes first meet and freed
+// once they part and its manifold holds no point (Bullet's broadphase pair
+// lives while the boxes fattened by 5 cm meet, and its points go as the
+// shapes part by the breaking threshold). Its bodies are numbered 0 … n-1
+// by the world.
 #pragma once
 
 #include <array>
@@ -58,12 +64,17 @@ class TrackPairs {
   TrackPairs& operator=(const TrackPairs&) = delete;
 
   // Body `k`'s pairs this step, a compound of at most kMaxChildren convex
-  // shapes with the box [lo, hi] (its shape's), `candidates` in a fixed order (the
+  // shapes or one convex shape, with the box [lo, hi] (its shape's), `candidates` in a fixed order (the
   // same objects in the same order from step to step). A pair with no
   // candidate this step ends. A candidate that cannot touch is not
   // processed while its pair holds no point.
   void process(int k, const btCollisionObject& body, const btVector3& lo, const btVector3& hi,
                const std::vector<Candidate>& candidates, const btDispatcherInfo& info);
+
+  // Body k's broadphase id before it left Bullet's broadphase: Bullet's
+  // pair of a single shape puts the object of the lower id first (by
+  // default, the body).
+  void remember_id(int k, int id) { ids_[std::size_t(k)] = id; }
 
   // Ends every pair with `object` (a sleeper broken loose, out of the world).
   void forget(const btCollisionObject* object);
@@ -92,6 +103,7 @@ class TrackPairs {
 
   btCollisionDispatcher& dispatcher_;
   std::vector<std::vector<Pair>> pairs_;  // per body, in its candidates' order
+  std::vector<int> ids_;                  // per body (remember_id)
   // Per body, its children's boxes in its own frame (found once).
   std::vector<std::vector<std::array<btVector3, 2>>> local_boxes_;
   // Per call, kept to spare allocations: the children's poses and boxes,

@@ -788,22 +788,28 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   if (s.contact.method == "table") contact->use_table();
   index_track_objects();
   if (s.simulation.track_pairs == "station") {
-    // The pairs of the wheelsets, and of the vehicle's other compound
-    // bodies (frames, car bodies), with the track are derail's own: none of
-    // them in Bullet's broadphase, which keeps what pairs with loose
-    // sleepers only.
+    // The pairs of the wheelsets, and of the vehicle's other bodies
+    // (frames, car bodies: compounds of up to 8 shapes, or one convex
+    // shape), with the track are derail's own: none of them in Bullet's
+    // broadphase, which keeps what pairs with loose sleepers only.
     for (const BodyId& w : wheelsets) station_bodies.push_back({w.index, -1});
     for (std::size_t i = 0; i < rigid.size(); ++i) {
       btRigidBody& b = *rigid[i];
       const auto* shape = b.getCollisionShape();
-      if (b.getBroadphaseHandle()->m_collisionFilterGroup == group::vehicle && shape->isCompound() &&
-          static_cast<const btCompoundShape*>(shape)->getNumChildShapes() <= TrackPairs::kMaxChildren)
+      const bool fits = shape->isCompound()
+                            ? static_cast<const btCompoundShape*>(shape)->getNumChildShapes() <= TrackPairs::kMaxChildren
+                            : shape->isConvex();
+      if (b.getBroadphaseHandle()->m_collisionFilterGroup == group::vehicle && fits)
         station_bodies.push_back({int(i), group::vehicle_mask & ~group::loose});
     }
     track_pairs = std::make_unique<TrackPairs>(*dispatcher, int(station_bodies.size()));
     near_track.resize(station_bodies.size());
     station_body_hint.assign(station_bodies.size(), -1.0);
-    for (const StationBody& sb : station_bodies) dynamics->drop_from_broadphase(*rigid[size_t(sb.body)]);
+    for (std::size_t k = 0; k < station_bodies.size(); ++k) {
+      btRigidBody& b = *rigid[size_t(station_bodies[k].body)];
+      track_pairs->remember_id(int(k), b.getBroadphaseHandle()->m_uniqueId);
+      dynamics->drop_from_broadphase(b);
+    }
   }
   update_track_window();
   contacts.resize(wheelsets.size());

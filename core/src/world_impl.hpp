@@ -460,7 +460,8 @@ struct World::Impl {
   std::unique_ptr<TrackPairs> track_pairs;
   // The bodies whose track pairs are TrackPairs': the wheelsets (their
   // index k first, in order: mask -1, wheelset_track_mask(k)), then the
-  // vehicle's other compound bodies with their fixed masks.
+  // vehicle's other bodies (compounds, single convex shapes) with their
+  // fixed masks.
   struct StationBody {
     int body;  // index in rigid
     int mask;

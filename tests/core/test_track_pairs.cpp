@@ -52,7 +52,8 @@ struct StationScene : WheelsetScene {
   TrackPairs pairs{dispatcher, 1};
   std::vector<TrackPairs::Candidate> candidates;
   btDispatcherInfo info;
-  explicit StationScene(bool closed_form, bool frame = false) : WheelsetScene(closed_form, nullptr, frame) {
+  explicit StationScene(bool closed_form, Body kind = Body::wheelset) : WheelsetScene(closed_form, nullptr, kind) {
+    pairs.remember_id(0, body.getBroadphaseHandle()->m_uniqueId);
     world.removeCollisionObject(&body);
     for (const btCollisionObject& o : track) {
       TrackPairs::Candidate c;
@@ -74,17 +75,20 @@ struct StationScene : WheelsetScene {
 
 }  // namespace
 
-// A wheelset, and a bogie frame's boxes, wandering and tumbling over
-// sleepers and a clamp for 4000 steps have the same contact points, bit for
-// bit, with their pairs found from the candidates as with Bullet's
-// broadphase, pair cache and derail's compound algorithm (with its skip of
-// idle pairs), with either narrow phase; the bodies met the track often,
-// and pairs came and went.
+// A wheelset, a bogie frame's boxes, and a single box wandering and
+// tumbling over sleepers and a clamp for 4000 steps have the same contact
+// points, bit for bit, with their pairs found from the candidates as with
+// Bullet's broadphase, pair cache and derail's compound algorithm (with its
+// skip of idle pairs) or Bullet's box-box algorithm, with either narrow
+// phase; the bodies met the track often, and pairs came and went.
 TEST(TrackPairs, FindTheContactsOfBulletsBroadphase) {
-  for (const auto& [closed_form, frame] : {std::pair{false, false}, std::pair{true, false}, std::pair{true, true}}) {
-    SCOPED_TRACE(std::string(closed_form ? "closed form" : "gjk") + (frame ? ", frame" : ", wheelset"));
-    WheelsetScene bullet(closed_form, &derail::CollisionCull::compound_idle, frame);
-    StationScene station(closed_form, frame);
+  using Body = WheelsetScene::Body;
+  for (const auto& [closed_form, kind] : {std::pair{false, Body::wheelset}, std::pair{true, Body::wheelset},
+                                          std::pair{true, Body::frame}, std::pair{true, Body::box}}) {
+    SCOPED_TRACE(std::string(closed_form ? "closed form" : "gjk") +
+                 (kind == Body::frame ? ", frame" : kind == Body::box ? ", single box" : ", wheelset"));
+    WheelsetScene bullet(closed_form, &derail::CollisionCull::compound_idle, kind);
+    StationScene station(closed_form, kind);
     derail::test::TumblingWheelset path{closed_form ? 23ull : 22ull};
     std::size_t points = 0;
     int changes = 0, previous = -1;

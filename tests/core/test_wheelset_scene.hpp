@@ -33,12 +33,16 @@ struct WheelsetScene {
       axle{btVector3(0.09, 0.75, 0.09)};
   btBoxShape side_beam{btVector3(0.6, 0.05, 0.3)}, transom{btVector3(0.1, 0.75, 0.2)};
   btCompoundShape wheelset;
+  btBoxShape underframe{btVector3(0.6, 0.9, 0.15)};
   btBoxShape sleeper{btVector3(0.13, 1.3, 0.1)}, clamp{btVector3(0.05, 0.04, 0.04)};
   std::vector<btCollisionObject> track = std::vector<btCollisionObject>(4);
   btCollisionObject body;
-  // `frame`: the compound is a bogie frame's boxes (two side beams and a
-  // transom, as low as the wheelset's cylinders) instead.
-  WheelsetScene(bool closed_form, bool (*skip)(const btBroadphasePair&), bool frame = false) {
+  // The body: the wheelset; a bogie frame's boxes (two side beams and a
+  // transom, as low as the wheelset's cylinders); or a single box (a car
+  // body's underframe, no compound).
+  enum class Body { wheelset, frame, box };
+  WheelsetScene(bool closed_form, bool (*skip)(const btBroadphasePair&), Body kind = Body::wheelset) {
+    const bool frame = kind == Body::frame;
     cull.install(dispatcher, closed_form);
     dispatcher.idle_when_empty = closed_form;
     dispatcher.nothing_to_do = skip;
@@ -47,6 +51,7 @@ struct WheelsetScene {
                                          static_cast<btConvexInternalShape*>(&clamp)})
       shape->setMargin(0.002);
     side_beam.setMargin(0.002);
+    underframe.setMargin(0.002);
     transom.setMargin(0.002);
     if (frame) {
       for (double side : {1.0, -1.0})
@@ -68,7 +73,7 @@ struct WheelsetScene {
       track[size_t(i)].setWorldTransform(btTransform(btMatrix3x3::getIdentity(), placed[i].second));
       world.addCollisionObject(&track[size_t(i)]);
     }
-    body.setCollisionShape(&wheelset);
+    body.setCollisionShape(kind == Body::box ? static_cast<btCollisionShape*>(&underframe) : &wheelset);
     body.setCollisionFlags(0);
     world.addCollisionObject(&body);
   }
