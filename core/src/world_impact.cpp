@@ -38,7 +38,7 @@ constexpr double kDentRadius = 0.02;  // [m]
 // contact on the box it leaves when their points are this close.
 constexpr double kGrooveCarry = 0.05;  // [m]
 
-// Contact states not touched for this long are dropped.
+// Contact states not touched for this long are forgotten.
 constexpr long kForgetSteps = 200;
 
 // Inverse effective mass of a rigid body at `arm` from its centre of mass
@@ -146,7 +146,8 @@ void World::Impl::apply_impacts() {
     double depth;
     Vec3 normal, point, on_target;
   };
-  std::vector<Gathered> found;
+  static thread_local std::vector<Gathered> found;  // kept: no allocation per step
+  found.clear();
   const int n = dispatcher->getNumManifolds();
   for (int i = 0; i < n; ++i) {
     const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
@@ -204,7 +205,8 @@ void World::Impl::apply_impacts() {
   // simultaneous contacts pressing the same way (normals within 45 degrees)
   // share its mass, so that together they do not stop it more than once.
   // Its explicit friction is shared among all its contacts.
-  std::vector<double> sharing(found.size(), 0.0), per_body(found.size(), 0.0);
+  static thread_local std::vector<double> sharing, per_body;
+  sharing.assign(found.size(), 0.0), per_body.assign(found.size(), 0.0);
   for (size_t i = 0; i < found.size(); ++i)
     for (const Gathered& o : found)
       if (o.part_obj == found[i].part_obj) {
@@ -308,6 +310,9 @@ void World::Impl::apply_impacts() {
     // along); a new one near an old dent finds it, elsewhere fresh material.
     const int part_key = 4 * child + g.cluster;
     ContactState& st = contact_states[{body, part_key, target.id}];
+    // Untouched for kForgetSteps, it is forgotten: found again, it is new
+    // (the map itself is swept of such states now and then, below).
+    if (steps - 1 - st.last_step > kForgetSteps) st = ContactState{};
     const bool joined = target_obj->getUserIndex3() > 0;  // a box laid end to end with the next (seam_filter)
     bool carried = false;
     if (st.last_step == steps - 1) {
@@ -389,7 +394,8 @@ void World::Impl::apply_impacts() {
     if (seg) seg->contact_force -= force.dot(seg->across);
     impact_records.push_back({body, &target, -force, point, fn});
   }
-  std::erase_if(contact_states, [this](const auto& kv) { return steps - kv.second.last_step > kForgetSteps; });
+  if (steps % kForgetSteps == 0)
+    std::erase_if(contact_states, [this](const auto& kv) { return steps - kv.second.last_step > kForgetSteps; });
   move_segments();
 }
 
