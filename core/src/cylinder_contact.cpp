@@ -77,6 +77,20 @@ std::optional<CylinderBoxContact> edge_contact(const Edge& edge, const Eigen::Ve
   return c;
 }
 
+// The box's twelve edges: along x, y, z in turn, each axis's four by the
+// signs of the two faces that meet there.
+std::array<Edge, 12> all_edges(const Eigen::Vector3d& box_core) {
+  std::array<Edge, 12> edges;
+  for (int k = 0; k < 3; ++k)
+    for (int signs = 0; signs < 4; ++signs) {
+      Eigen::Vector3d sides = Eigen::Vector3d::Zero();
+      sides[(k + 1) % 3] = (signs & 1) ? 1.0 : -1.0;
+      sides[(k + 2) % 3] = (signs & 2) ? 1.0 : -1.0;
+      edges[size_t(4 * k + signs)] = edge_along(k, box_core, sides);
+    }
+  return edges;
+}
+
 // An orthonormal pair across the unit axis.
 std::array<Eigen::Vector3d, 2> across_axis(const Eigen::Vector3d& axis) {
   const Eigen::Vector3d u = (std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY())
@@ -479,21 +493,26 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
     if (const std::optional<Eigen::Vector2d> cs = rim_nearest_line(rim))
       consider(-rim.offset_3d(*cs), CylinderBoxContact::Feature::rim_on_edge);
   }
-  for (int k = 0; k < 3; ++k)
-    for (int signs = 0; signs < 4; ++signs) {
-      Eigen::Vector3d sides = Eigen::Vector3d::Zero();
-      sides[(k + 1) % 3] = (signs & 1) ? 1.0 : -1.0;
-      sides[(k + 2) % 3] = (signs & 2) ? 1.0 : -1.0;
-      const Edge edge = edge_along(k, box_core, sides);
-      for (double end : {1.0, -1.0}) {
-        const Eigen::Vector3d rim_centre = centre + end * half_height * axis;
-        if (!edge_near_rim(edge, box_core, rim_centre, axis, radius, depth)) continue;
-        const RimAcrossLine rim = rim_across_line(edge, rim_centre, radius, uv);
-        rim_line_stationary(rim, depth, [&](const Eigen::Vector2d& cs) {
-          consider(-rim.offset_3d(cs), CylinderBoxContact::Feature::rim_on_edge);
-        });
-      }
+  // The vertices' heights along the axis, once: an edge whose ends both
+  // lie beyond a rim's plane by more than the depth (and round-off) is one
+  // edge_near_rim turns away, spared its test.
+  std::array<double, 8> height;
+  for (int corner = 0; corner < 8; ++corner) height[size_t(corner)] = (vertex_of(corner, box_core) - centre).dot(axis);
+  for (const Edge& edge : all_edges(box_core)) {
+    const int from = (edge.side[edge.i] > 0 ? 1 << edge.i : 0) | (edge.side[edge.j] > 0 ? 1 << edge.j : 0);
+    const double h_from = height[size_t(from)], h_to = height[size_t(from | 1 << edge.k)];
+    for (double end : {1.0, -1.0}) {
+      const double beyond = std::min(h_from, h_to) - end * half_height;
+      const double short_of = std::max(h_from, h_to) - end * half_height;
+      if (beyond > depth + 1e-9 || short_of < -depth - 1e-9) continue;
+      const Eigen::Vector3d rim_centre = centre + end * half_height * axis;
+      if (!edge_near_rim(edge, box_core, rim_centre, axis, radius, depth)) continue;
+      const RimAcrossLine rim = rim_across_line(edge, rim_centre, radius, uv);
+      rim_line_stationary(rim, depth, [&](const Eigen::Vector2d& cs) {
+        consider(-rim.offset_3d(cs), CylinderBoxContact::Feature::rim_on_edge);
+      });
     }
+  }
   // The cylinder's deepest point along the best direction (Bullet's support
   // mapping, as the face's above), and the box's furthest point (on the
   // faces the direction leans on; across a face or an edge, the one nearest
@@ -546,14 +565,7 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
 std::optional<CylinderBoxContact> any_feature_contact(const Eigen::Vector3d& box_core, double box_margin,
                                                       const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
                                                       double radius, double half_height, double cylinder_margin) {
-  std::array<Edge, 12> edges;
-  for (int k = 0; k < 3; ++k)
-    for (int signs = 0; signs < 4; ++signs) {
-      Eigen::Vector3d sides = Eigen::Vector3d::Zero();
-      sides[(k + 1) % 3] = (signs & 1) ? 1.0 : -1.0;
-      sides[(k + 2) % 3] = (signs & 2) ? 1.0 : -1.0;
-      edges[size_t(4 * k + signs)] = edge_along(k, box_core, sides);
-    }
+  const std::array<Edge, 12> edges = all_edges(box_core);
   for (const Edge& edge : edges)
     if (auto c = edge_contact(edge, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin))
       return c;
