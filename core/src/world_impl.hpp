@@ -469,6 +469,7 @@ struct World::Impl {
   std::vector<StationBody> station_bodies;
   std::vector<std::array<btVector3, 2>> track_boxes;  // per track object
   std::vector<TrackPairs::Candidate> track_candidates;
+  std::vector<TrackPairs::Candidate> loose_boxes;  // the loose sleepers' of the step
   // The track objects by x0 in two lists, pieces up to kShortPiece long
   // (sleepers, clamps) and longer (slab, rails, walls), each with its
   // longest: a body's search reaches back only as far as its list's

@@ -12,6 +12,13 @@ namespace derail {
 void World::Impl::process_track_pairs(const btDispatcherInfo& info) {
   using Reach = SeamlessDispatcher::Reach;
   dynamics->united.clear();
+  // Loose sleepers move: their boxes of this step, once for every body.
+  loose_boxes.resize(loose_sleepers.size());
+  for (std::size_t i = 0; i < loose_sleepers.size(); ++i) {
+    TrackPairs::Candidate& c = loose_boxes[i];
+    c.object = loose_sleepers[i].get();
+    c.object->getCollisionShape()->getAabb(c.object->getWorldTransform(), c.lo, c.hi);
+  }
   for (std::size_t k = 0; k < station_bodies.size(); ++k) {
     const bool wheelset = k < wheelsets.size();
     const btRigidBody& body = *rigid[size_t(station_bodies[k].body)];
@@ -77,14 +84,13 @@ void World::Impl::process_track_pairs(const btDispatcherInfo& info) {
       const bool meets = boxes_meet(lo, hi, box[0], box[1]);
       if (meets || paired) track_candidates.push_back({o, box[0], box[1], !meets || piece.may_touch});
     }
-    // Loose sleepers move: their boxes now. A wheelset and one whose boxes
+    // The loose sleepers whose boxes meet its own, or that it is paired
+    // with (TrackPairs passes over the others). A body and one whose boxes
     // meet share an island, as a broadphase pair of theirs would.
-    for (const auto& sleeper : loose_sleepers) {
-      TrackPairs::Candidate c;
-      c.object = sleeper.get();
-      sleeper->getCollisionShape()->getAabb(sleeper->getWorldTransform(), c.lo, c.hi);
-      if (boxes_meet(lo, hi, c.lo, c.hi)) dynamics->united.push_back({&body, sleeper.get()});
-      track_candidates.push_back(c);
+    for (const TrackPairs::Candidate& c : loose_boxes) {
+      const bool meets = boxes_meet(lo, hi, c.lo, c.hi);
+      if (meets) dynamics->united.push_back({&body, c.object});
+      if (meets || track_pairs->paired(int(k), c.object)) track_candidates.push_back(c);
     }
     track_pairs->process(int(k), body, lo, hi, track_candidates, info);
   }
