@@ -229,10 +229,11 @@ CylinderCore cylinder_in(const btCollisionObjectWrapper* cyl, const btCollisionO
 // manifold as GJK's would be: the point within Bullet's distance threshold
 // is added, then the manifold's points refreshed. False when GJK must
 // decide. `last_normal` keeps the contact's normal in the other shape's
-// frame (plane_apart's next direction).
+// frame (plane_apart's next direction), `last_step` which step of the box's
+// closed form gave it (tried first next time).
 bool add_closed_form_contact(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b, bool a_is_cylinder,
                              const Prism* prism, btPersistentManifold* manifold, btManifoldResult* result,
-                             std::optional<Eigen::Vector3d>& last_normal) {
+                             std::optional<Eigen::Vector3d>& last_normal, CylinderBoxStep& last_step) {
   const btCollisionObjectWrapper* cyl = a_is_cylinder ? a : b;
   const btCollisionObjectWrapper* other = a_is_cylinder ? b : a;
   const int type = other->getCollisionShape()->getShapeType();
@@ -243,7 +244,7 @@ bool add_closed_form_contact(const btCollisionObjectWrapper* a, const btCollisio
   if (type == BOX_SHAPE_PROXYTYPE) {
     const btVector3& box_core = static_cast<const btBoxShape*>(other->getCollisionShape())->getHalfExtentsWithoutMargin();
     c = cylinder_box_contact(Eigen::Vector3d(box_core.x(), box_core.y(), box_core.z()), other_margin, k.centre, k.axis,
-                             k.radius, k.half_height, k.margin);
+                             k.radius, k.half_height, k.margin, &last_step);
   } else {
     c = cylinder_prism_contact(prism->polygon, prism->half_length, ends_joined(*other->getCollisionObject()),
                                other_margin, k.centre, k.axis, k.radius, k.half_height, k.margin);
@@ -329,7 +330,8 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
     }
     // A cylinder's contact on a box or a rail head in closed form
     // (narrow_phase: closed_form, whose algorithms make their manifold).
-    if (own_manifold_ && add_closed_form_contact(a, b, a_is_cylinder, prism_, own_manifold_, result, last_normal_))
+    if (own_manifold_ &&
+        add_closed_form_contact(a, b, a_is_cylinder, prism_, own_manifold_, result, last_normal_, last_step_))
       return;
     btConvexConvexAlgorithm::processCollision(a, b, info, result);
   }
@@ -338,6 +340,7 @@ class CulledConvexAlgorithm : public btConvexConvexAlgorithm {
   double gap_ = -1;  // the pair's breaking threshold + 1 mm, once known
   btVector3 separating_axis_{0, 0, 0};  // the direction that last proved a hull apart
   std::optional<Eigen::Vector3d> last_normal_;  // the closed form's last normal, in the other shape's frame
+  CylinderBoxStep last_step_ = CylinderBoxStep::none;  // which of its steps gave it (cylinder_box_contact)
 };
 
 // An algorithm's memory: from the dispatcher's pool when it fits the pool's

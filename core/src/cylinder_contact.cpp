@@ -803,7 +803,17 @@ double cylinder_prism_separation(const ConvexPolygon& polygon, double prism_marg
 
 std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& box_core, double box_margin,
                                                        const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
-                                                       double radius, double half_height, double cylinder_margin) {
+                                                       double radius, double half_height, double cylinder_margin,
+                                                       CylinderBoxStep* last) {
+  using Step = CylinderBoxStep;
+  auto from = [last](Step step, std::optional<CylinderBoxContact> c) {
+    if (last && c) *last = step;
+    return c;
+  };
+  if (last && *last == Step::apart)
+    if (auto c = apart_contact(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin)) return c;
+  if (last && *last == Step::overlap)
+    if (auto c = deepest_overlap(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin)) return c;
   bool overlapping = false;  // a point of the cylinder's core seen inside the box's
   for (int i = 0; i < 3; ++i) {
     // The face turned towards the cylinder's centre, and the cylinder's
@@ -837,13 +847,13 @@ std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& bo
     c.normal[i] = side;
     c.on_box = p;
     c.on_box[i] = side * face;
-    return c;
+    return from(Step::face, c);
   }
   // The edges where the faces turned towards the cylinder's centre meet.
   for (int k = 0; k < 3; ++k)
     if (auto c = edge_contact(edge_along(k, box_core, centre), box_core, box_margin, centre, axis, radius,
                               half_height, cylinder_margin))
-      return c;
+      return from(Step::edge, c);
   // Apart: a rim on those edges (the end disk towards the edge's middle;
   // its point nearest the edge inside the box shows the cores overlap),
   // then the features about the nearest vertex.
@@ -852,12 +862,14 @@ std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& bo
     const double end = (edge.mid - centre).dot(axis) >= 0 ? 1.0 : -1.0;
     if (auto c = rim_edge_contact(edge, end, box_core, box_margin, centre, axis, radius, half_height,
                                   cylinder_margin, &overlapping))
-      return c;
+      return from(Step::rim, c);
   }
   if (!overlapping)
-    if (auto c = apart_contact(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin)) return c;
-  if (auto c = deepest_overlap(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin)) return c;
-  return any_feature_contact(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin);
+    if (auto c = apart_contact(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin))
+      return from(Step::apart, c);
+  if (auto c = deepest_overlap(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin))
+    return from(Step::overlap, c);
+  return from(Step::any, any_feature_contact(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin));
 }
 
 }  // namespace derail

@@ -370,6 +370,35 @@ TEST(FaceContact, ASleepersCornerInAFlangesRimComesOutOverAnEdge) {
   EXPECT_LT(least, diagonal - 1e-4);
 }
 
+// A pair's last step tried first (cylinder_box_contact's `last`: the
+// features about the nearest vertex, or the least overlap) gives the
+// distance the whole sequence gives, wherever it answers: each step is
+// exact on its own, so only ties between features could tell them apart.
+TEST(FaceContact, TheLastStepTriedFirstGivesTheSameDistance) {
+  Rng rng{2024};
+  using Step = derail::CylinderBoxStep;
+  int first = 0, compared = 0;
+  double worst = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const Case c = random_case(rng);
+    const std::optional<derail::CylinderBoxContact> plain = closed_form(c);
+    for (Step hint : {Step::apart, Step::overlap}) {
+      Step step = hint;
+      const auto hinted = derail::cylinder_box_contact(c.box_half - Eigen::Vector3d::Constant(kMargin), kMargin,
+                                                       c.cylinder.origin, c.cylinder.rotation.col(1),
+                                                       c.radius - kMargin, c.half_height - kMargin, kMargin, &step);
+      ASSERT_EQ(bool(hinted), bool(plain)) << "trial " << trial;
+      if (!plain) continue;
+      ++compared;
+      first += step == hint;
+      worst = std::max(worst, std::abs(hinted->distance - plain->distance));
+      EXPECT_NEAR(hinted->distance, plain->distance, 1e-9) << "trial " << trial;
+    }
+  }
+  std::printf("%d answers compared, %d by the step tried first, within %.2g m\n", compared, first, worst);
+  EXPECT_GT(first, 10000);
+}
+
 // What the checks above hold the closed form's answer to, once it is
 // given: apart, its points on both rounded surfaces and the planes across
 // its normal as far apart; pressed in, moving out by its depth parts the

@@ -44,9 +44,17 @@ struct CylinderBoxContact {
 //    holds every place where the overlap can be least (docs/model.md "The
 //    narrow phase"), once a point common to both is seen.
 // Otherwise nullopt: GJK decides.
+//
+// `last`, when given, keeps which of those gave a pair's answer: where the
+// last was the cores apart about the nearest vertex, or overlapping, that
+// is tried first next time (a wheel stays on the features it met). Every
+// one of them is exact where it answers, so the order changes no distance,
+// only which of two equal answers (features tied) is given.
+enum class CylinderBoxStep : unsigned char { none, face, edge, rim, apart, overlap, any };
 std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& box_core, double box_margin,
                                                        const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
-                                                       double radius, double half_height, double cylinder_margin);
+                                                       double radius, double half_height, double cylinder_margin,
+                                                       CylinderBoxStep* last = nullptr);
 
 // A convex polygon in a plane, counter-clockwise, with each edge's outward
 // unit normal (normals[e]: of the edge from points[e] to points[e + 1]),
