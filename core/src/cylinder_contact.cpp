@@ -77,18 +77,17 @@ std::optional<CylinderBoxContact> edge_contact(const Edge& edge, const Eigen::Ve
   return c;
 }
 
-// The box's twelve edges: along x, y, z in turn, each axis's four by the
-// signs of the two faces that meet there.
-std::array<Edge, 12> all_edges(const Eigen::Vector3d& box_core) {
-  std::array<Edge, 12> edges;
+// The box's twelve edges, each handed to `each`: along x, y, z in turn,
+// each axis's four by the signs of the two faces that meet there.
+template <class Each>
+void each_edge(const Eigen::Vector3d& box_core, Each&& each) {
   for (int k = 0; k < 3; ++k)
     for (int signs = 0; signs < 4; ++signs) {
       Eigen::Vector3d sides = Eigen::Vector3d::Zero();
       sides[(k + 1) % 3] = (signs & 1) ? 1.0 : -1.0;
       sides[(k + 2) % 3] = (signs & 2) ? 1.0 : -1.0;
-      edges[size_t(4 * k + signs)] = edge_along(k, box_core, sides);
+      each(edge_along(k, box_core, sides));
     }
-  return edges;
 }
 
 // An orthonormal pair across the unit axis.
@@ -498,7 +497,7 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
   // edge_near_rim turns away, spared its test.
   std::array<double, 8> height;
   for (int corner = 0; corner < 8; ++corner) height[size_t(corner)] = (vertex_of(corner, box_core) - centre).dot(axis);
-  for (const Edge& edge : all_edges(box_core)) {
+  each_edge(box_core, [&](const Edge& edge) {
     const int from = (edge.side[edge.i] > 0 ? 1 << edge.i : 0) | (edge.side[edge.j] > 0 ? 1 << edge.j : 0);
     const double h_from = height[size_t(from)], h_to = height[size_t(from | 1 << edge.k)];
     for (double end : {1.0, -1.0}) {
@@ -512,7 +511,7 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
         consider(-rim.offset_3d(cs), CylinderBoxContact::Feature::rim_on_edge);
       });
     }
-  }
+  });
   // The cylinder's deepest point along the best direction (Bullet's support
   // mapping, as the face's above), and the box's furthest point (on the
   // faces the direction leans on; across a face or an edge, the one nearest
@@ -565,20 +564,20 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
 std::optional<CylinderBoxContact> any_feature_contact(const Eigen::Vector3d& box_core, double box_margin,
                                                       const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
                                                       double radius, double half_height, double cylinder_margin) {
-  const std::array<Edge, 12> edges = all_edges(box_core);
-  for (const Edge& edge : edges)
-    if (auto c = edge_contact(edge, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin))
-      return c;
-  for (int corner = 0; corner < 8; ++corner)
-    if (auto c = vertex_contact(vertex_of(corner, box_core), box_core, box_margin, centre, axis, radius,
-                                half_height, cylinder_margin))
-      return c;
-  for (const Edge& edge : edges)
+  std::optional<CylinderBoxContact> found;
+  each_edge(box_core, [&](const Edge& edge) {
+    if (!found) found = edge_contact(edge, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin);
+  });
+  for (int corner = 0; corner < 8 && !found; ++corner)
+    found = vertex_contact(vertex_of(corner, box_core), box_core, box_margin, centre, axis, radius, half_height,
+                           cylinder_margin);
+  each_edge(box_core, [&](const Edge& edge) {
     for (double end : {1.0, -1.0})
-      if (auto c = rim_edge_contact(edge, end, box_core, box_margin, centre, axis, radius, half_height,
-                                    cylinder_margin, nullptr, true))
-        return c;
-  return std::nullopt;
+      if (!found)
+        found = rim_edge_contact(edge, end, box_core, box_margin, centre, axis, radius, half_height,
+                                 cylinder_margin, nullptr, true);
+  });
+  return found;
 }
 
 // --- a cylinder on a prism along x ---

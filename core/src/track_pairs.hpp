@@ -36,11 +36,11 @@ struct btDispatcherInfo;
 namespace derail {
 
 // Whether two boxes meet: Bullet's TestAabbAgainstAabb2, the same answer
-// for every input (NaN included), but leaving at the first axis they are
-// apart on (most candidates part along the track).
+// for every input (NaN included), without a branch (whether boxes meet is
+// too often a toss-up for the branch predictor).
 inline bool boxes_meet(const btVector3& a_lo, const btVector3& a_hi, const btVector3& b_lo, const btVector3& b_hi) {
-  return !(a_lo.x() > b_hi.x() || a_hi.x() < b_lo.x()) && !(a_lo.z() > b_hi.z() || a_hi.z() < b_lo.z()) &&
-         !(a_lo.y() > b_hi.y() || a_hi.y() < b_lo.y());
+  return !((a_lo.x() > b_hi.x()) | (a_hi.x() < b_lo.x()) | (a_lo.y() > b_hi.y()) | (a_hi.y() < b_lo.y()) |
+           (a_lo.z() > b_hi.z()) | (a_hi.z() < b_lo.z()));
 }
 
 class TrackPairs {
