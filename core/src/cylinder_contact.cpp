@@ -809,6 +809,12 @@ std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& bo
     if (last && c) *last = step;
     return c;
   };
+  if (last && (*last == Step::rim_x || *last == Step::rim_y || *last == Step::rim_z)) {
+    const Edge edge = edge_along(int(*last) - int(Step::rim_x), box_core, centre);
+    const double end = (edge.mid - centre).dot(axis) >= 0 ? 1.0 : -1.0;
+    if (auto c = rim_edge_contact(edge, end, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin))
+      return c;
+  }
   if (last && *last == Step::apart)
     if (auto c = apart_contact(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin)) return c;
   if (last && *last == Step::overlap)
@@ -861,7 +867,7 @@ std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& bo
     const double end = (edge.mid - centre).dot(axis) >= 0 ? 1.0 : -1.0;
     if (auto c = rim_edge_contact(edge, end, box_core, box_margin, centre, axis, radius, half_height,
                                   cylinder_margin, &overlapping))
-      return from(Step::rim, c);
+      return from(Step(int(Step::rim_x) + k), c);
   }
   if (!overlapping)
     if (auto c = apart_contact(box_core, box_margin, centre, axis, radius, half_height, cylinder_margin))

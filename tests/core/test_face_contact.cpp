@@ -370,10 +370,11 @@ TEST(FaceContact, ASleepersCornerInAFlangesRimComesOutOverAnEdge) {
   EXPECT_LT(least, diagonal - 1e-4);
 }
 
-// A pair's last step tried first (cylinder_box_contact's `last`: the
-// features about the nearest vertex, or the least overlap) gives the
-// distance the whole sequence gives, wherever it answers: each step is
-// exact on its own, so only ties between features could tell them apart.
+// A pair's last step tried first (cylinder_box_contact's `last`: a rim on
+// an edge, the features about the nearest vertex, or the least overlap)
+// gives the distance the whole sequence gives, wherever it answers: each
+// step is exact on its own, so only ties between features could tell them
+// apart.
 TEST(FaceContact, TheLastStepTriedFirstGivesTheSameDistance) {
   Rng rng{2024};
   using Step = derail::CylinderBoxStep;
@@ -382,7 +383,7 @@ TEST(FaceContact, TheLastStepTriedFirstGivesTheSameDistance) {
   for (int trial = 0; trial < 20000; ++trial) {
     const Case c = random_case(rng);
     const std::optional<derail::CylinderBoxContact> plain = closed_form(c);
-    for (Step hint : {Step::apart, Step::overlap}) {
+    for (Step hint : {Step::rim_x, Step::rim_y, Step::rim_z, Step::apart, Step::overlap}) {
       Step step = hint;
       const auto hinted = derail::cylinder_box_contact(c.box_half - Eigen::Vector3d::Constant(kMargin), kMargin,
                                                        c.cylinder.origin, c.cylinder.rotation.col(1),
@@ -396,7 +397,7 @@ TEST(FaceContact, TheLastStepTriedFirstGivesTheSameDistance) {
     }
   }
   std::printf("%d answers compared, %d by the step tried first, within %.2g m\n", compared, first, worst);
-  EXPECT_GT(first, 10000);
+  EXPECT_GT(first, 20000);
 }
 
 // What the checks above hold the closed form's answer to, once it is

@@ -46,11 +46,12 @@ struct CylinderBoxContact {
 // Otherwise nullopt: GJK decides.
 //
 // `last`, when given, keeps which of those gave a pair's answer: where the
-// last was the cores apart about the nearest vertex, or overlapping, that
-// is tried first next time (a wheel stays on the features it met). Every
-// one of them is exact where it answers, so the order changes no distance,
-// only which of two equal answers (features tied) is given.
-enum class CylinderBoxStep : unsigned char { none, face, edge, rim, apart, overlap, any };
+// last was a rim on an edge (along x, y or z), the cores apart about the
+// nearest vertex, or overlapping, that is tried first next time (a wheel
+// stays on the features it met). Every one of them is exact where it
+// answers, so the order changes no distance, only which of two equal
+// answers (features tied) is given.
+enum class CylinderBoxStep : unsigned char { none, face, edge, rim_x, rim_y, rim_z, apart, overlap, any };
 std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& box_core, double box_margin,
                                                        const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
                                                        double radius, double half_height, double cylinder_margin,
