@@ -71,18 +71,19 @@ void World::Impl::process_track_pairs(const btDispatcherInfo& info) {
 
     // Of those, only what can change: each it is paired with (processed
     // even where the boxes part, to free its algorithms), and each whose
-    // box meets its own and that can touch it. (A pair lives only while
-    // the boxes meet, so its object is near.)
+    // box meets its own and that can touch it. (A pair lives while the
+    // boxes meet, so its object is near; a single shape's pair that still
+    // holds points beyond that ends when its object is no longer near.)
     track_candidates.clear();
     for (const NearTrack::Piece& piece : near.pieces) {
       const TrackSlot& t = track_slots[size_t(piece.object)];
       if (t.x1 < s_lo || t.x0 > s_hi) continue;
       const btCollisionObject* o = track_objects[size_t(piece.object)].get();
-      const bool paired = track_pairs->paired(int(k), o);
-      if (!piece.may_touch && !paired) continue;  // nothing to do wherever its box lies
       const std::array<btVector3, 2>& box = track_boxes[size_t(piece.object)];
       const bool meets = boxes_meet(lo, hi, box[0], box[1]);
-      if (meets || paired) track_candidates.push_back({o, box[0], box[1], !meets || piece.may_touch});
+      // (Whether they are paired is asked only where it decides.)
+      if ((meets && piece.may_touch) || track_pairs->paired(int(k), o))
+        track_candidates.push_back({o, box[0], box[1], !meets || piece.may_touch});
     }
     // The loose sleepers whose boxes meet its own, or that it is paired
     // with (TrackPairs passes over the others). A body and one whose boxes
