@@ -180,3 +180,21 @@ TEST(TrackPairs, LooseSleepersStruckByTheStationPairsStayBounded) {
   derail::test::expect_bounded_derailment(w, 1.6);
   EXPECT_GT(w.sleepers_broken(), 0);
 }
+
+// Issue 16's must-hold 4 in the configuration of its speed figure (the
+// table, the closed form and the station pairs): the trainset derailed at
+// 300 km/h onto each DCP type runs through with every state finite, no
+// 1 ms sample gaining 1 % of the energy, and its wall struck.
+TEST(TrackPairs, TheDerailmentsAt300KmhStayBoundedInTheFastConfiguration) {
+  for (const char* file : {"ktx-like-300kmh-dcp1.yaml", "ktx-like-300kmh-dcp2.yaml", "ktx-like-300kmh-dcp3.yaml"}) {
+    SCOPED_TRACE(file);
+    const derail::Scenario s = derail::test::load(file, {{"simulation.track_pairs", "station"},
+                                                         {"simulation.narrow_phase", "closed_form"},
+                                                         {"contact.method", "table"}});
+    derail::World w(s);
+    derail::test::expect_bounded_derailment(w, s.simulation.duration);
+    bool struck = false;
+    for (const derail::Event& e : w.events()) struck = struck || e.type == "dcp_contact";
+    EXPECT_TRUE(struck);
+  }
+}
