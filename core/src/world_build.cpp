@@ -796,9 +796,8 @@ World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
     for (std::size_t i = 0; i < rigid.size(); ++i) {
       btRigidBody& b = *rigid[i];
       const auto* shape = b.getCollisionShape();
-      const bool fits = shape->isCompound()
-                            ? static_cast<const btCompoundShape*>(shape)->getNumChildShapes() <= TrackPairs::kMaxChildren
-                            : shape->isConvex();
+      const int children = shape->isCompound() ? static_cast<const btCompoundShape*>(shape)->getNumChildShapes() : 1;
+      const bool fits = shape->isCompound() ? children <= TrackPairs::kMaxChildren : shape->isConvex();
       if (b.getBroadphaseHandle()->m_collisionFilterGroup == group::vehicle && fits)
         station_bodies.push_back({int(i), group::vehicle_mask & ~group::loose});
     }
