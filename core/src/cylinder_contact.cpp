@@ -90,6 +90,11 @@ void each_edge(const Eigen::Vector3d& box_core, Each&& each) {
     }
 }
 
+// The end disk (+1: the +axis end) towards an edge's middle.
+double end_towards(const Edge& edge, const Eigen::Vector3d& centre, const Eigen::Vector3d& axis) {
+  return (edge.mid - centre).dot(axis) >= 0 ? 1.0 : -1.0;
+}
+
 // An orthonormal pair across the unit axis.
 std::array<Eigen::Vector3d, 2> across_axis(const Eigen::Vector3d& axis) {
   const Eigen::Vector3d u = (std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY())
@@ -487,7 +492,7 @@ std::optional<CylinderBoxContact> deepest_overlap(const Eigen::Vector3d& box_cor
   const auto uv = across_axis(axis);
   for (int k = 0; k < 3; ++k) {
     const Edge edge = edge_along(k, box_core, centre);
-    const double end = (edge.mid - centre).dot(axis) >= 0 ? 1.0 : -1.0;
+    const double end = end_towards(edge, centre, axis);
     const RimAcrossLine rim = rim_across_line(edge, centre + end * half_height * axis, radius, uv);
     if (const std::optional<Eigen::Vector2d> cs = rim_nearest_line(rim))
       consider(-rim.offset_3d(*cs), CylinderBoxContact::Feature::rim_on_edge);
@@ -811,7 +816,7 @@ std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& bo
   };
   if (last && (*last == Step::rim_x || *last == Step::rim_y || *last == Step::rim_z)) {
     const Edge edge = edge_along(int(*last) - int(Step::rim_x), box_core, centre);
-    const double end = (edge.mid - centre).dot(axis) >= 0 ? 1.0 : -1.0;
+    const double end = end_towards(edge, centre, axis);
     if (auto c = rim_edge_contact(edge, end, box_core, box_margin, centre, axis, radius, half_height, cylinder_margin))
       return c;
   }
@@ -864,7 +869,7 @@ std::optional<CylinderBoxContact> cylinder_box_contact(const Eigen::Vector3d& bo
   // then the features about the nearest vertex.
   for (int k = 0; k < 3 && !overlapping; ++k) {
     const Edge edge = edge_along(k, box_core, centre);
-    const double end = (edge.mid - centre).dot(axis) >= 0 ? 1.0 : -1.0;
+    const double end = end_towards(edge, centre, axis);
     if (auto c = rim_edge_contact(edge, end, box_core, box_margin, centre, axis, radius, half_height,
                                   cylinder_margin, &overlapping))
       return from(Step(int(Step::rim_x) + k), c);

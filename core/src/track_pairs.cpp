@@ -111,38 +111,27 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
 
     const btCollisionObjectWrapper object_wrap(nullptr, c.object->getCollisionShape(), c.object,
                                                c.object->getWorldTransform(), -1, -1);
+    if (single) {
+      process_single(k, pair, body_wrap, object_wrap, boxes_meet(lo, hi, c.lo, c.hi), info);
+      if (pair.live > 0) next_.push_back(std::move(pair));
+      continue;
+    }
     bool local_known = false;
     btVector3 local_lo, local_hi;
     btManifoldResult result(&body_wrap, &object_wrap);
     // Every child manifold's points refreshed first, as Bullet's compound
     // algorithm does.
     for (btCollisionAlgorithm* a : pair.child)
-      if (a && !single) CollisionCull::refresh_child_points(*a, result);
+      if (a) CollisionCull::refresh_child_points(*a, result);
     for (int i = 0; i < n; ++i) {
       const Child& child = children_[std::size_t(i)];
       btCollisionAlgorithm*& a = pair.child[std::size_t(i)];
-      // A child whose box no longer meets the object's loses its algorithm;
-      // a single shape's keeps it while its manifold holds points (Bullet's
-      // broadphase pair outlives the boxes' meeting, and its algorithm
-      // refreshes them away as the shapes part).
-      if (!boxes_meet(child.lo, child.hi, c.lo, c.hi) && !(single && a && holds_points(pair))) {
+      if (!boxes_meet(child.lo, child.hi, c.lo, c.hi)) {
+        // A child whose box no longer meets the object's loses its algorithm.
         if (a) {
           free(a);
           --pair.live;
         }
-        continue;
-      }
-      if (single) {
-        const btBroadphaseProxy* handle = c.object->getBroadphaseHandle();
-        const bool object_first = handle && handle->m_uniqueId < ids_[std::size_t(k)];
-        const btCollisionObjectWrapper* first = object_first ? &object_wrap : &body_wrap;
-        const btCollisionObjectWrapper* second = object_first ? &body_wrap : &object_wrap;
-        if (!a) {
-          a = dispatcher_.findAlgorithm(first, second, nullptr, BT_CONTACT_POINT_ALGORITHMS);
-          ++pair.live;
-        }
-        btManifoldResult ordered(first, second);
-        a->processCollision(first, second, info, &ordered);
         continue;
       }
       // Bullet's second test: the object's box in the body's frame
@@ -169,6 +158,32 @@ void TrackPairs::process(int k, const btCollisionObject& body, const btVector3& 
   for (std::size_t at = 0; at < pairs.size(); ++at)
     if (!taken_[at]) end(pairs[at]);
   pairs.swap(next_);
+}
+
+void TrackPairs::process_single(int k, Pair& pair, const btCollisionObjectWrapper& body_wrap,
+                                const btCollisionObjectWrapper& object_wrap, bool boxes_meet_now,
+                                const btDispatcherInfo& info) {
+  btCollisionAlgorithm*& a = pair.child[0];
+  // Kept while its manifold holds points after the boxes part (Bullet's
+  // broadphase pair outlives their meeting, and its algorithm refreshes
+  // the points away as the shapes part).
+  if (!boxes_meet_now && !(a && holds_points(pair))) {
+    if (a) {
+      free(a);
+      --pair.live;
+    }
+    return;
+  }
+  const btBroadphaseProxy* handle = object_wrap.getCollisionObject()->getBroadphaseHandle();
+  const bool object_first = handle && handle->m_uniqueId < ids_[std::size_t(k)];
+  const btCollisionObjectWrapper* first = object_first ? &object_wrap : &body_wrap;
+  const btCollisionObjectWrapper* second = object_first ? &body_wrap : &object_wrap;
+  if (!a) {
+    a = dispatcher_.findAlgorithm(first, second, nullptr, BT_CONTACT_POINT_ALGORITHMS);
+    ++pair.live;
+  }
+  btManifoldResult result(first, second);
+  a->processCollision(first, second, info, &result);
 }
 
 void TrackPairs::forget(const btCollisionObject* object) {

@@ -31,6 +31,7 @@
 
 class btCollisionDispatcher;
 class btCollisionObject;
+struct btCollisionObjectWrapper;
 struct btDispatcherInfo;
 
 namespace derail {
@@ -64,8 +65,9 @@ class TrackPairs {
   TrackPairs& operator=(const TrackPairs&) = delete;
 
   // Body `k`'s pairs this step, a compound of at most kMaxChildren convex
-  // shapes or one convex shape, with the box [lo, hi] (its shape's), `candidates` in a fixed order (the
-  // same objects in the same order from step to step). A pair with no
+  // shapes or one convex shape, with the box [lo, hi] (its shape's),
+  // `candidates` in a fixed order (the same objects in the same order from
+  // step to step). A pair with no
   // candidate this step ends. A candidate that cannot touch is not
   // processed while its pair holds no point.
   void process(int k, const btCollisionObject& body, const btVector3& lo, const btVector3& hi,
@@ -98,6 +100,9 @@ class TrackPairs {
     btVector3 lo, hi;  // its box in the world
   };
   bool holds_points(const Pair& pair);
+  // A single convex shape's pair this step, as Bullet's convex pair.
+  void process_single(int k, Pair& pair, const btCollisionObjectWrapper& body_wrap,
+                      const btCollisionObjectWrapper& object_wrap, bool boxes_meet_now, const btDispatcherInfo& info);
   void free(btCollisionAlgorithm*& algorithm);  // destroyed, its memory back to the dispatcher, null
   void end(Pair& pair);
 
