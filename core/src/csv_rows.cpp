@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "derail/record.hpp"
+#include "populated.hpp"
 
 namespace derail {
 namespace {
@@ -15,7 +16,7 @@ constexpr std::size_t kBlockValues = std::size_t(1) << 15;
 
 CsvRows::CsvRows(std::ostream* out) : out_(out) {
   if (out_ == nullptr) return;
-  current_.values.reserve(kBlockValues + 1024);
+  reserve_populated(current_.values, kBlockValues + 1024);
   worker_ = std::thread(&CsvRows::run, this);
 }
 
@@ -37,7 +38,7 @@ void CsvRows::end_row() {
   wake_.notify_one();
   next.values.clear();
   next.row_ends.clear();
-  next.values.reserve(kBlockValues + 1024);
+  if (next.values.capacity() < kBlockValues + 1024) reserve_populated(next.values, kBlockValues + 1024);
   current_ = std::move(next);
 }
 

@@ -32,12 +32,10 @@ InstrumentRecorder::InstrumentRecorder(const Scenario& scenario, const World& wo
   }
   omega_.assign(bodies_.size(), Vec3::Zero());
   alpha_.assign(bodies_.size(), Vec3::Zero());
-  channels_.resize(3 * probes_.size());
   // The whole run's samples, so that the signals never regrow (and copy).
   const std::size_t samples =
       std::size_t(std::lround(scenario.simulation.duration / scenario.simulation.time_step) / every_ + 2);
-  times_.reserve(samples);
-  for (std::vector<double>& c : channels_) c.reserve(samples);
+  samples_ = SignalTable(1 + 3 * probes_.size(), samples);
   if (out_ != nullptr) {
     std::string h = "time";
     for (const InstrumentSpec& in : scenario.instruments)
@@ -60,7 +58,7 @@ void InstrumentRecorder::observe(const World& world) {
   first_ = false;
   if (world.step_count() % every_ != 0) return;
   const double t = world.time();
-  times_.push_back(t);
+  samples_.put(t);
   rows_.put(t);
   for (std::size_t i = 0; i < probes_.size(); ++i) {
     const Probe& p = probes_[i];
@@ -70,7 +68,7 @@ void InstrumentRecorder::observe(const World& world) {
                        ? point_acceleration(s.acceleration, s.angular_velocity, alpha_[size_t(p.slot)], r)
                        : Vec3(s.position + r);
     for (int k = 0; k < 3; ++k) {
-      channels_[3 * i + size_t(k)].push_back(v[k]);
+      samples_.put(v[k]);
       rows_.put(v[k]);
     }
   }
@@ -100,16 +98,18 @@ LowPassFilter make_filter(const FilterSpec& f, double fs) {
 
 std::vector<InstrumentMetric> InstrumentRecorder::metrics() const {
   std::vector<InstrumentMetric> out;
-  if (times_.empty()) return out;
+  if (samples_.rows() == 0) return out;
+  const std::vector<double> t = times();
   for (std::size_t i = 0; i < probes_.size(); ++i) {
     const InstrumentSpec& in = scenario_.instruments[i];
     if (!probes_[i].accelerometer) {
       const auto [value, at] = abs_peak(channel(i, 1));
-      out.push_back({in.name, "max_lateral_deviation", "", "y", value, "m", times_[at]});
+      out.push_back({in.name, "max_lateral_deviation", "", "y", value, "m", t[at]});
       continue;
     }
-    const std::vector<InstrumentMetric> peaks = acceleration_peaks(
-        in.name, times_, {&channel(i, 0), &channel(i, 1), &channel(i, 2)}, scenario_.filters, rate_);
+    const std::vector<double> x = channel(i, 0), y = channel(i, 1), z = channel(i, 2);
+    const std::vector<InstrumentMetric> peaks =
+        acceleration_peaks(in.name, t, {&x, &y, &z}, scenario_.filters, rate_);
     out.insert(out.end(), peaks.begin(), peaks.end());
   }
   return out;

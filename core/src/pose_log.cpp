@@ -340,16 +340,28 @@ PoseLogWriter::PoseLogWriter(const fs::path& dir, const SceneDescription& scene,
 }
 
 void PoseLogWriter::sample(const World& world) {
-  sample(world.time(), vehicle_speed(world), world.dynamic_poses());
+  if (count_ == 0) {
+    sample(world.time(), vehicle_speed(world), world.dynamic_poses());
+    return;
+  }
+  world.moving_poses(candidates_);
+  append(world.time(), vehicle_speed(world), candidates_);
 }
 
 void PoseLogWriter::sample(double time, double speed, const std::vector<ScenePose>& poses) {
   if (poses.size() != scene_.dynamic_objects.size())
     throw std::logic_error("pose log: " + std::to_string(poses.size()) + " poses for " +
                            std::to_string(scene_.dynamic_objects.size()) + " dynamic objects");
+  candidates_.clear();
+  for (std::size_t i = 0; i < poses.size(); ++i) candidates_.push_back({int(i), poses[i]});
+  append(time, speed, candidates_);
+}
+
+void PoseLogWriter::append(double time, double speed, const std::vector<IndexedPose>& candidates) {
   if (!(time > last_time_)) throw std::logic_error("pose log: sample times must increase");
-  const std::size_t n = poses.size();
+  const std::size_t n = scene_.dynamic_objects.size();
   const bool first = count_ == 0;
+  if (first && candidates.size() != n) throw std::logic_error("pose log: the first sample needs every pose");
   if (first) current_.poses.assign(n, LoggedPose{});
   current_.time = time;
   current_.speed = static_cast<float>(speed);
@@ -360,8 +372,9 @@ void PoseLogWriter::sample(double time, double speed, const std::vector<ScenePos
   put_f32(record_, current_.speed);
   const std::size_t mask_at = record_.size();
   record_.append((n + 7) / 8, '\0');
-  for (std::size_t i = 0; i < n; ++i) {
-    const LoggedPose p = to_logged(poses[i]);
+  for (const IndexedPose& c : candidates) {
+    const std::size_t i = std::size_t(c.object);
+    const LoggedPose p = to_logged(c.pose);
     if (!first && p == current_.poses[i]) continue;
     current_.poses[i] = p;
     record_[mask_at + i / 8] = static_cast<char>(record_[mask_at + i / 8] | (1 << (i % 8)));

@@ -15,10 +15,11 @@
 // parts of a near-vertical gauge face are hidden below it), for the wheel the
 // outermost radius at each s (the part that can touch the rail).
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -50,6 +51,18 @@ std::string trim(const std::string& s) {
   throw std::runtime_error("profile '" + path + "': " + what);
 }
 
+// Reads a number at `at` after any whitespace, as `std::istream >> double`
+// does for the decimal numbers of a profile (from_chars rounds as strtod
+// does), and moves `at` past it; false if there is none or it overflows.
+bool read_number(const char*& at, const char* end, double& v) {
+  while (at < end && std::isspace(static_cast<unsigned char>(*at))) ++at;
+  if (at + 1 < end && *at == '+' && *(at + 1) != '-' && *(at + 1) != '+') ++at;
+  const auto r = std::from_chars(at, end, v);
+  if (r.ec != std::errc()) return false;
+  at = r.ptr;
+  return true;
+}
+
 // Points in file units (mm) between point.begin and point.end.
 std::vector<Point> read_points(const std::string& path) {
   std::ifstream in(path);
@@ -77,12 +90,14 @@ std::vector<Point> read_points(const std::string& path) {
       continue;
     }
     if (!inside) continue;
-    std::istringstream ss(t);
+    // "y z [weight]": as an istream reads them (a leading '+', any
+    // whitespace between), the weight ignored.
     double y = 0, z = 0;
-    if (!(ss >> y >> z) || !std::isfinite(y) || !std::isfinite(z))
+    const char* at = t.data();
+    const char* const end = t.data() + t.size();
+    const bool read = read_number(at, end, y) && read_number(at, end, z);
+    if (!read || !std::isfinite(y) || !std::isfinite(z))
       fail(path, "line " + std::to_string(line_no) + ": expected 'y z' numbers, got '" + t + "'");
-    double weight = 0;
-    ss >> weight;  // optional third column, ignored
     pts.push_back({y, z});
   }
   if (!seen_end) fail(path, inside ? "point.begin without point.end" : "no point.begin/point.end block");

@@ -82,14 +82,9 @@ StabilityRecorder::StabilityRecorder(const Scenario& scenario, const World& worl
     for (int k = 0; k < 2; ++k) sum_y_limit_.push_back((10e3 + axle_load / 3) / 2);
     frame_peak_limit_.push_back(12 - bogie_tonnes / 5);
   }
-  sum_y_.resize(wheelsets_.size());
-  y_.resize(wheelsets_.size());
-  frame_ay_.resize(frames_.size());
   // A sample a step for the whole run, so that the signals never regrow.
   const std::size_t samples = std::size_t(std::lround(scenario.simulation.duration / scenario.simulation.time_step) + 2);
-  for (std::vector<double>* v : {&time_, &distance_, &speed_}) v->reserve(samples);
-  for (auto* group : {&sum_y_, &y_, &frame_ay_})
-    for (std::vector<double>& v : *group) v.reserve(samples);
+  samples_ = SignalTable(3 + 2 * wheelsets_.size() + frames_.size(), samples);
   if (!wheelsets_.empty()) {
     const Vec3 p = world.state(wheelsets_.front()).position;
     x0_ = world.curved_track() ? world.track_point(p).station : p.x();
@@ -101,42 +96,49 @@ void StabilityRecorder::observe(const World& world) {
   const bool curved = world.curved_track();
   auto along = [&](const Vec3& p) { return curved ? world.track_point(p).station : p.x(); };
   auto offset = [&](const Vec3& p) { return curved ? world.track_point(p).offset : p.y(); };
-  time_.push_back(world.time());
-  distance_.push_back(wheelsets_.empty() ? 0.0 : along(world.state(wheelsets_.front()).position) - x0_);
+  samples_.put(world.time());
+  samples_.put(wheelsets_.empty() ? 0.0 : along(world.state(wheelsets_.front()).position) - x0_);
   const Vec3 v = wheelsets_.empty() ? Vec3::Zero() : world.state(wheelsets_.front()).velocity;
-  speed_.push_back(curved ? v.norm() : v.x());
+  samples_.put(curved ? v.norm() : v.x());
   for (size_t k = 0; k < wheelsets_.size(); ++k) {
-    sum_y_[k].push_back(world.wheel_contacts()[k].force.y());
-    y_[k].push_back(offset(world.state(wheelsets_[k]).position));
+    samples_.put(world.wheel_contacts()[k].force.y());
+    samples_.put(offset(world.state(wheelsets_[k]).position));
   }
-  for (size_t k = 0; k < frames_.size(); ++k) frame_ay_[k].push_back(world.state(frames_[k]).acceleration.y());
+  for (size_t k = 0; k < frames_.size(); ++k) samples_.put(world.state(frames_[k]).acceleration.y());
 }
 
 RunningStability StabilityRecorder::result() const {
   RunningStability r;
   r.deceleration = scenario_.vehicle.deceleration;
-  if (time_.empty()) return r;
-  r.start_speed = speed_.front();
-  r.end_speed = speed_.back();
+  if (samples_.rows() == 0) return r;
+  const std::vector<double> time = samples_.column(0), distance = samples_.column(1), speed = samples_.column(2);
+  std::vector<std::vector<double>> sum_y, offsets, frame_ay;
+  for (size_t k = 0; k < wheelsets_.size(); ++k) {
+    sum_y.push_back(samples_.column(3 + 2 * k));
+    offsets.push_back(samples_.column(4 + 2 * k));
+  }
+  for (size_t k = 0; k < frames_.size(); ++k) frame_ay.push_back(samples_.column(3 + 2 * wheelsets_.size() + k));
+  r.start_speed = speed.front();
+  r.end_speed = speed.back();
 
   for (size_t k = 0; k < wheelsets_.size(); ++k) {
     const double limit = sum_y_limit_[k];
-    keep_worse(r.sum_y_rms_short, sliding_rms_peak(sum_y_[k], distance_, time_, speed_, kShortWindow, wheelset_names_[k], limit));
-    keep_worse(r.sum_y_rms_long, sliding_rms_peak(sum_y_[k], distance_, time_, speed_, kLongWindow, wheelset_names_[k], limit));
+    keep_worse(r.sum_y_rms_short, sliding_rms_peak(sum_y[k], distance, time, speed, kShortWindow, wheelset_names_[k], limit));
+    keep_worse(r.sum_y_rms_long, sliding_rms_peak(sum_y[k], distance, time, speed, kLongWindow, wheelset_names_[k], limit));
   }
   // EN 14363 filters the frame's acceleration; a 10 Hz 4-pole Butterworth,
   // zero-phase, keeps the hunting (2-8 Hz) and drops the wheel-rail
   // contact's vibration.
   const double rate = 1 / scenario_.simulation.time_step;
-  if (time_.size() > 16) {
+  if (time.size() > 16) {
     const LowPassFilter lp = butterworth_lowpass(4, 10.0, rate);
     for (size_t k = 0; k < frames_.size(); ++k) {
-      const std::vector<double> a = filtfilt(lp, frame_ay_[k]);
+      const std::vector<double> a = filtfilt(lp, frame_ay[k]);
       const double peak_limit = frame_peak_limit_[k];
       keep_worse(r.frame_acceleration_rms,
-                 sliding_rms_peak(a, distance_, time_, speed_, kLongWindow, frame_names_[k], peak_limit / 2));
+                 sliding_rms_peak(a, distance, time, speed, kLongWindow, frame_names_[k], peak_limit / 2));
       for (size_t i = 0; i < a.size(); ++i)
-        keep_worse(r.frame_acceleration_peak, {std::abs(a[i]), peak_limit, time_[i], speed_[i], frame_names_[k], true});
+        keep_worse(r.frame_acceleration_peak, {std::abs(a[i]), peak_limit, time[i], speed[i], frame_names_[k], true});
     }
   }
 
@@ -147,33 +149,33 @@ RunningStability StabilityRecorder::result() const {
   long last = -1;
   size_t who = 0;
   double second_last = 0, last_second = 0;  // largest |y| in [hold - 2, hold - 1) and [hold - 1, hold)
-  for (size_t i = 0; i < time_.size(); ++i)
-    for (size_t k = 0; k < y_.size(); ++k) {
-      const double y = std::abs(y_[k][i]);
+  for (size_t i = 0; i < time.size(); ++i)
+    for (size_t k = 0; k < offsets.size(); ++k) {
+      const double y = std::abs(offsets[k][i]);
       if (y >= kHuntingThreshold) last = long(i), who = k;
-      if (time_[i] >= r.hold - 2 && time_[i] < r.hold - 1) second_last = std::max(second_last, y);
-      if (time_[i] >= r.hold - 1 && time_[i] < r.hold) last_second = std::max(last_second, y);
+      if (time[i] >= r.hold - 2 && time[i] < r.hold - 1) second_last = std::max(second_last, y);
+      if (time[i] >= r.hold - 1 && time[i] < r.hold) last_second = std::max(last_second, y);
     }
   std::map<long, AmplitudeBin> bins;
-  for (size_t i = 0; i < time_.size(); ++i) {
-    if (time_[i] < r.hold) continue;
-    const long key = std::lround(std::floor(speed_[i] * 3.6));
+  for (size_t i = 0; i < time.size(); ++i) {
+    if (time[i] < r.hold) continue;
+    const long key = std::lround(std::floor(speed[i] * 3.6));
     AmplitudeBin& b = bins[key];
     b.speed = (double(key) + 0.5) / 3.6;
-    for (size_t k = 0; k < y_.size(); ++k) b.amplitude = std::max(b.amplitude, std::abs(y_[k][i]));
-    if (!y_.empty()) b.leading = std::max(b.leading, std::abs(y_[0][i]));
+    for (size_t k = 0; k < offsets.size(); ++k) b.amplitude = std::max(b.amplitude, std::abs(offsets[k][i]));
+    if (!offsets.empty()) b.leading = std::max(b.leading, std::abs(offsets[0][i]));
   }
   for (const auto& [key, b] : bins) r.amplitude.push_back(b);
   if (last_second < kHuntingThreshold) {
     r.ramp = "stable";
   } else if (r.hold >= 2 && last_second < 0.8 * second_last) {
     r.ramp = "unsettled";  // still dying out by more than 20 % a second
-  } else if (time_[size_t(last)] > time_.back() - 1.0) {
+  } else if (time[size_t(last)] > time.back() - 1.0) {
     r.ramp = "hunting";
   } else {
     r.ramp = "found";
-    r.critical_speed = speed_[size_t(last)];
-    r.critical_time = time_[size_t(last)];
+    r.critical_speed = speed[size_t(last)];
+    r.critical_time = time[size_t(last)];
     r.critical_wheelset = wheelset_names_[who];
   }
   return r;

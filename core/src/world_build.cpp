@@ -228,7 +228,7 @@ std::vector<Eigen::Vector2d> simplify_polyline(const std::vector<Eigen::Vector2d
 // every point, and with 2 mm sampling it was a fifth of a derailed run's time.
 void World::Impl::add_rail_head(const std::string& name, double side, int grp, int index) {
   const TrackSpec& tr = scenario.track;
-  const ProfileTable table = read_rail_profile(tr.rail.profile.path);
+  const ProfileTable& table = contact->rail_profile();  // the file, read once
   const double origin = contact->rail_origin_y(side > 0 ? 0 : 1);
   const int segments = std::max(1, int(std::ceil(tr.length / segment_length() - 1e-9)));
   const double seg_len = tr.length / segments;
@@ -858,22 +858,26 @@ std::vector<ScenePose> World::dynamic_poses() const {
   poses.reserve(impl_->scene.dynamic_objects.size());
   const Impl& w = *impl_;
   for (const auto& [body, sleeper] : w.dynamic_sources) {
-    if (body >= 0) {
-      const BodyState& s = w.states[size_t(body)];
-      poses.push_back({s.position, s.orientation});
-      continue;
-    }
     // A sleeper: where it was laid until it breaks, then its loose body.
-    const Sleeper& sl = w.sleepers[size_t(sleeper)];
-    if (sl.loose_body < 0) {
-      poses.push_back(sl.laid);
-      continue;
-    }
-    const btTransform& t = w.loose_sleepers[size_t(sl.loose_body)]->getWorldTransform();
-    const btQuaternion q = t.getRotation();
-    poses.push_back({to_eigen(t.getOrigin()), Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z())});
+    if (body < 0 && w.sleepers[size_t(sleeper)].loose_body < 0) poses.push_back(w.sleepers[size_t(sleeper)].laid);
+    else poses.push_back(w.moving_pose(body, sleeper));
   }
   return poses;
+}
+void World::moving_poses(std::vector<IndexedPose>& out) const {
+  out.clear();
+  const Impl& w = *impl_;
+  for (std::size_t i = 0; i < w.dynamic_sources.size(); ++i) {
+    const auto [body, sleeper] = w.dynamic_sources[i];
+    if (body < 0 && w.sleepers[size_t(sleeper)].loose_body < 0) continue;
+    out.push_back({int(i), w.moving_pose(body, sleeper)});
+  }
+}
+ScenePose World::Impl::moving_pose(int body, int sleeper) const {
+  if (body >= 0) return {states[size_t(body)].position, states[size_t(body)].orientation};
+  const btTransform& t = loose_sleepers[size_t(sleepers[size_t(sleeper)].loose_body)]->getWorldTransform();
+  const btQuaternion q = t.getRotation();
+  return {to_eigen(t.getOrigin()), Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z())};
 }
 const std::vector<SeatState>& World::seats() const { return impl_->seats; }
 const std::vector<CouplerState>& World::couplers() const { return impl_->coupler_states; }

@@ -509,6 +509,8 @@ struct World::Impl {
   // Source of each of scene.dynamic_objects' pose: (body index, -1) for a
   // vehicle body, (-1, sleeper index) for a breakable sleeper.
   std::vector<std::pair<int, int>> dynamic_sources;
+  // The pose of a dynamic source that moves: a body, or a sleeper broken loose.
+  ScenePose moving_pose(int body, int sleeper) const;
   std::vector<BodyId> wheelsets, frames, car_bodies, side_frames;
   std::vector<Nest> nests;   // detailed frame model: two per bogie
   std::unique_ptr<WheelRailContact> contact;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -64,18 +65,21 @@ TEST(Instruments, AccelerometerOnARollingWheelMatchesTheTrackerAndRolling) {
   const std::size_t n = rec.times().size();
   ASSERT_EQ(n, 1001u);  // every step, from t = 0
   double worst_rolling = 0, worst_fd = 0;
+  const std::vector<double> ax = rec.channel(0, 0), az = rec.channel(0, 2);
+  const std::vector<double> hub_x = rec.channel(2, 0), hub_z = rec.channel(2, 2);
+  const std::array<std::vector<double>, 3> tracked = {rec.channel(1, 0), {}, rec.channel(1, 2)};
   for (std::size_t i = 200; i + 1 < n; ++i) {  // after 0.1 s
     // Relative to the hub: the rotation alone.
-    const double rx = rec.channel(0, 0)[i] - rec.channel(2, 0)[i];
-    const double rz = rec.channel(0, 2)[i] - rec.channel(2, 2)[i];
+    const double rx = ax[i] - hub_x[i];
+    const double rz = az[i] - hub_z[i];
     const double v = vx[i - 1];
     const double expected = v * v / sc.vehicle.wheelset.wheel_radius;
     worst_rolling = std::max(worst_rolling, std::abs(std::hypot(rx, rz) - expected) / expected);
     // Second difference of the tracked point, centred on sample i.
     for (int k : {0, 2}) {
-      const auto& x = rec.channel(1, k);
+      const std::vector<double>& x = tracked[size_t(k)];
       const double fd = (x[i + 1] - 2 * x[i] + x[i - 1]) / (dt * dt);
-      worst_fd = std::max(worst_fd, std::abs(fd - rec.channel(0, k)[i]) / expected);
+      worst_fd = std::max(worst_fd, std::abs(fd - (k == 0 ? ax : az)[i]) / expected);
     }
   }
   EXPECT_GT(sc.vehicle.speed * sc.vehicle.speed / sc.vehicle.wheelset.wheel_radius, 100.0);

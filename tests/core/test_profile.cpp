@@ -115,6 +115,31 @@ TEST(ProfileRead, MalformedFilesNameTheFile) {
   }
 }
 
+// The numbers as an istream reads them: a leading '+', exponents, a bare
+// point, tabs, no space before a minus sign; an overflow, a doubled sign
+// or a comma is an error naming the line.
+TEST(ProfileRead, NumbersAreReadAsAnIstreamReadsThem) {
+  const auto plain = temp_file("plain.prr", "point.begin\n-10 5\n-8 0\n0.5 0\n4 -2.5\npoint.end\n");
+  const auto spelled =
+      temp_file("spelled.prr", "point.begin\n\t-1e1\t+5.0 7\n-8.0-0\n.5 0.\n+4E0   -25e-1\npoint.end\n");
+  const ProfileTable a = derail::read_rail_profile(plain.string());
+  const ProfileTable b = derail::read_rail_profile(spelled.string());
+  ASSERT_EQ(a.min_y(), b.min_y());
+  ASSERT_EQ(a.max_y(), b.max_y());
+  for (double y = a.min_y(); y <= a.max_y(); y += 1e-4) EXPECT_EQ(a.value(y), b.value(y)) << y;
+  for (const char* line : {"1e999 2", "+-1 2", "1,2", "3"}) {
+    const auto bad = temp_file("bad.prr", std::string("point.begin\n0 0\n") + line + "\n5 5\npoint.end\n");
+    try {
+      derail::read_rail_profile(bad.string());
+      ADD_FAILURE() << "no exception for '" << line << "'";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
+    }
+  }
+  std::filesystem::remove(plain);
+  std::filesystem::remove(spelled);
+}
+
 TEST(ProfileRead, CommentsAndUpperEnvelope) {
   // A rail head (file convention: y towards the field, depth down) whose
   // polyline folds back under itself (an undercut gauge face) and carries

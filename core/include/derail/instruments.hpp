@@ -16,6 +16,7 @@
 
 #include "derail/scenario.hpp"
 #include "derail/csv_rows.hpp"
+#include "derail/signal_table.hpp"
 #include "derail/world.hpp"
 
 namespace derail {
@@ -51,10 +52,11 @@ class InstrumentRecorder {
   void flush();
 
   double sample_rate() const { return rate_; }
-  const std::vector<double>& times() const { return times_; }
-  // Channel k of instrument i: ax, ay, az or x, y, z.
-  const std::vector<double>& channel(std::size_t instrument, int k) const {
-    return channels_[instrument * 3 + std::size_t(k)];
+  // The samples' times, and channel k of instrument i (ax, ay, az or x, y,
+  // z), as copies.
+  std::vector<double> times() const { return samples_.column(0); }
+  std::vector<double> channel(std::size_t instrument, int k) const {
+    return samples_.column(1 + instrument * 3 + std::size_t(k));
   }
   // Filters the accelerometers and finds the trackers' maxima.
   std::vector<InstrumentMetric> metrics() const;
@@ -74,8 +76,7 @@ class InstrumentRecorder {
   bool first_ = true;
   long every_ = 1;
   double rate_ = 0;
-  std::vector<double> times_;
-  std::vector<std::vector<double>> channels_;
+  SignalTable samples_;  // a row a sample: the time, then each instrument's 3 channels
   CsvRows rows_;  // after out_: the header is written first
 };
 

@@ -98,7 +98,12 @@ class PoseLogWriter {
   PoseLogInfo info_;
   PoseObserver* observer_;
   std::ofstream out_;
+  // Appends a sample in which only `candidates` (in increasing order of
+  // their objects) can differ from the last; the first lists every object.
+  void append(double time, double speed, const std::vector<IndexedPose>& candidates);
+
   PoseSample current_;
+  std::vector<IndexedPose> candidates_;  // reused from sample to sample
   std::string record_;
   long count_ = 0;
   double last_time_ = -1;

@@ -24,6 +24,13 @@ struct ScenePose {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
 };
 
+// The pose of dynamic object `object` (an index into
+// SceneDescription::dynamic_objects).
+struct IndexedPose {
+  int object = 0;
+  ScenePose pose;
+};
+
 struct SceneObject {
   std::string name;      // "wheelset_1", "sleeper_12", "rail_left.head"
   std::string category;  // slab, sleeper, rail, fastener, barrier, body, frame, wheelset (+ later: dcp, device)

@@ -13,6 +13,7 @@
 
 #include "derail/scenario.hpp"
 #include "derail/scenario_load.hpp"
+#include "derail/signal_table.hpp"
 #include "derail/world.hpp"
 
 namespace derail {
@@ -99,10 +100,9 @@ class StabilityRecorder {
   std::vector<BodyId> wheelsets_, frames_;
   std::vector<std::string> wheelset_names_, frame_names_;
   std::vector<double> sum_y_limit_, frame_peak_limit_;  // per wheelset [N], per frame [m/s^2]
-  // Per step: time, the leading wheelset's distance run and speed; per
+  // A row a step: time, the leading wheelset's distance run and speed; per
   // wheelset Sigma Y and y; per frame lateral acceleration.
-  std::vector<double> time_, distance_, speed_;
-  std::vector<std::vector<double>> sum_y_, y_, frame_ay_;
+  SignalTable samples_;
   double x0_ = 0;
 };
 

@@ -193,6 +193,9 @@ class WheelRailContact {
   WheelsetContact compute(const WheelsetState& state, double dt, std::array<bool, 2> active = {true, true},
                           std::array<bool, 2> looked_at = {true, true}) const;
 
+  // The rail's profile as given (read_rail_profile).
+  const ProfileTable& rail_profile() const { return rail_; }
+
   // Height of the wheelset centre above the rail top at which a centred,
   // level, resting wheelset carries `load` [N] in total (bisection).
   double equilibrium_height(double load) const;

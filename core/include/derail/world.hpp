@@ -205,6 +205,11 @@ class World {
   const SceneDescription& scene() const;
   // Current poses of scene().dynamic_objects, in that order.
   std::vector<ScenePose> dynamic_poses() const;
+  // The current poses of the dynamic objects that can move, in that order
+  // (into `out`, whose storage is reused): every body, and every sleeper
+  // broken loose. The others, sleepers where they were laid, keep the pose
+  // dynamic_poses() gave them.
+  void moving_poses(std::vector<IndexedPose>& out) const;
 
   // Total weight of the vehicle [N] and the static load of each wheel [N]
   // the builder used to place it at rest.
