@@ -11,8 +11,9 @@ Vec3 point_acceleration(const Vec3& a_cg, const Vec3& omega, const Vec3& alpha, 
   return a_cg + alpha.cross(r) + omega.cross(omega.cross(r));
 }
 
-InstrumentRecorder::InstrumentRecorder(const Scenario& scenario, const World& world, std::ostream* out)
-    : scenario_(scenario), out_(out), rows_(out) {
+InstrumentRecorder::InstrumentRecorder(const Scenario& scenario, const World& world, std::ostream* out,
+                                       CsvWriter* writer)
+    : scenario_(scenario), out_(out), rows_(out, writer) {
   every_ = scenario.instrument_every();
   rate_ = scenario.instrument_sample_rate();
   const auto& infos = world.bodies();
@@ -28,14 +29,19 @@ InstrumentRecorder::InstrumentRecorder(const Scenario& scenario, const World& wo
       slot = int(bodies_.size());
       bodies_.push_back(id);
     }
-    probes_.push_back({id, slot, Vec3(in.point.x, in.point.y, in.point.z), in.type == "accelerometer"});
+    const bool accelerometer = in.type == "accelerometer";
+    probes_.push_back({id, slot, Vec3(in.point.x, in.point.y, in.point.z), accelerometer,
+                       accelerometer ? accelerometers_++ : -1});
   }
   omega_.assign(bodies_.size(), Vec3::Zero());
   alpha_.assign(bodies_.size(), Vec3::Zero());
-  // The whole run's samples, so that the signals never regrow (and copy).
+  last_.assign(1 + 3 * probes_.size(), 0.0);
+  tracker_peaks_.assign(probes_.size(), {});
+  // The whole run's accelerometer samples, so that they never regrow (and
+  // copy); a tracker keeps only its largest |y|.
   const std::size_t samples =
       std::size_t(std::lround(scenario.simulation.duration / scenario.simulation.time_step) / every_ + 2);
-  samples_ = SignalTable(1 + 3 * probes_.size(), samples);
+  samples_ = SignalTable(1 + 3 * std::size_t(accelerometers_), samples);
   if (out_ != nullptr) {
     std::string h = "time";
     for (const InstrumentSpec& in : scenario.instruments)
@@ -50,32 +56,44 @@ void InstrumentRecorder::observe(const World& world) {
   // Angular acceleration over the last step, as BodyState's acceleration
   // is the change of velocity over it (zero before the first step).
   const double dt = world.time_step();
+  const std::vector<BodyState>& states = world.states();
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
-    const Vec3 w = world.state(bodies_[k]).angular_velocity;
+    const Vec3 w = states[size_t(bodies_[k].index)].angular_velocity;
     alpha_[k] = first_ ? Vec3::Zero() : Vec3((w - omega_[k]) / dt);
     omega_[k] = w;
   }
   first_ = false;
   if (world.step_count() % every_ != 0) return;
   const double t = world.time();
+  last_[0] = t;
   samples_.put(t);
   rows_.put(t);
   for (std::size_t i = 0; i < probes_.size(); ++i) {
     const Probe& p = probes_[i];
-    const BodyState s = world.state(p.body);
+    const BodyState& s = states[size_t(p.body.index)];
     const Vec3 r = s.orientation * p.point;
     const Vec3 v = p.accelerometer
                        ? point_acceleration(s.acceleration, s.angular_velocity, alpha_[size_t(p.slot)], r)
                        : Vec3(s.position + r);
     for (int k = 0; k < 3; ++k) {
-      samples_.put(v[k]);
+      last_[1 + 3 * i + size_t(k)] = v[k];
+      if (p.accelerometer) samples_.put(v[k]);
       rows_.put(v[k]);
     }
+    // The first sample's on ties, as the largest |a| of a filtered channel.
+    TrackerPeak& peak = tracker_peaks_[i];
+    if (!p.accelerometer && (!peak.seen || std::abs(v.y()) > peak.value)) peak = {std::abs(v.y()), t, true};
   }
   rows_.end_row();
 }
 
 void InstrumentRecorder::flush() { rows_.finish(); }
+
+std::vector<double> InstrumentRecorder::channel(std::size_t instrument, int k) const {
+  const Probe& p = probes_.at(instrument);
+  if (!p.accelerometer) throw std::logic_error("instrument " + std::to_string(instrument) + ": a tracker keeps no channels");
+  return samples_.column(1 + 3 * std::size_t(p.column) + std::size_t(k));
+}
 
 namespace {
 
@@ -103,8 +121,8 @@ std::vector<InstrumentMetric> InstrumentRecorder::metrics() const {
   for (std::size_t i = 0; i < probes_.size(); ++i) {
     const InstrumentSpec& in = scenario_.instruments[i];
     if (!probes_[i].accelerometer) {
-      const auto [value, at] = abs_peak(channel(i, 1));
-      out.push_back({in.name, "max_lateral_deviation", "", "y", value, "m", t[at]});
+      const TrackerPeak& peak = tracker_peaks_[i];
+      out.push_back({in.name, "max_lateral_deviation", "", "y", peak.value, "m", peak.time});
       continue;
     }
     const std::vector<double> x = channel(i, 0), y = channel(i, 1), z = channel(i, 2);

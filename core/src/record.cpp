@@ -15,17 +15,25 @@ void append_number(std::string& out, double v) {
   out.append(buf, r.ptr);
 }
 
+Vec3 roll_pitch_yaw(const Eigen::Quaterniond& orientation) {
+  const Mat3 r = orientation.toRotationMatrix();
+  return {std::atan2(r(2, 1), r(2, 2)), -std::asin(std::clamp(r(2, 0), -1.0, 1.0)), std::atan2(r(1, 0), r(0, 0))};
+}
+
 double vehicle_speed(const World& world) {
+  const std::vector<BodyInfo>& bodies = world.bodies();
+  const std::vector<BodyState>& states = world.states();
   double mv = 0, m = 0;
-  for (size_t i = 0; i < world.bodies().size(); ++i) {
-    mv += world.bodies()[i].mass * world.state({int(i)}).velocity.x();
-    m += world.bodies()[i].mass;
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    mv += bodies[i].mass * states[i].velocity.x();
+    m += bodies[i].mass;
   }
   return mv / m;
 }
 
-TimeSeriesRecorder::TimeSeriesRecorder(const Scenario& scenario, const World& world, std::ostream& out)
-    : scenario_(scenario), out_(out), rows_(&out) {
+TimeSeriesRecorder::TimeSeriesRecorder(const Scenario& scenario, const World& world, std::ostream& out,
+                                       CsvWriter* writer)
+    : scenario_(scenario), out_(out), rows_(&out, writer) {
   for (size_t i = 0; i < world.bodies().size(); ++i) bodies_.push_back({int(i)});
   wheelsets_ = world.bodies_with_role(BodyRole::Wheelset);
   curved_ = world.curved_track();
@@ -89,22 +97,25 @@ TimeSeriesRecorder::TimeSeriesRecorder(const Scenario& scenario, const World& wo
                           "yaw_damper_right_force", "lateral_damper_force"})
       h += "," + s.name + "." + q;
   out_ << h << '\n';
+  // Each body's orientation follows its x, y, z: after the time and the
+  // bodies before it (4 values for its 3 angles, 6 more, the track's 2).
+  std::vector<std::uint32_t> orientations;
+  const std::uint32_t per_body = 13 + (curved_ ? 2 : 0);
+  for (std::uint32_t b = 0; b < bodies_.size(); ++b) orientations.push_back(1 + b * per_body + 3);
+  rows_.orientations_at(std::move(orientations));
   maxima_.initial_speed = maxima_.final_speed = maxima_.min_speed = vehicle_speed(world);
 }
 
 void TimeSeriesRecorder::sample(const World& world) {
+  const std::vector<BodyState>& states = world.states();
+  auto state = [&states](BodyId id) -> const BodyState& { return states[size_t(id.index)]; };
   const double t = world.time();
   rows_.put(t);
   auto put = [this](double v) { rows_.put(v); };
   for (const BodyId id : bodies_) {
-    const BodyState s = world.state(id);
-    // Roll, pitch, yaw (z-y'-x'' convention, yaw applied first), radians.
-    const Mat3 r = s.orientation.toRotationMatrix();
-    const double roll = std::atan2(r(2, 1), r(2, 2));
-    const double pitch = -std::asin(std::clamp(r(2, 0), -1.0, 1.0));
-    const double yaw = std::atan2(r(1, 0), r(0, 0));
-    for (double v : {s.position.x(), s.position.y(), s.position.z(), roll, pitch, yaw})
-      put(v);
+    const BodyState& s = state(id);
+    for (int k = 0; k < 3; ++k) put(s.position[k]);
+    rows_.put_orientation(s.orientation);  // roll, pitch, yaw on the writer's thread
     for (int k = 0; k < 3; ++k) put(s.velocity[k]);
     for (int k = 0; k < 3; ++k) put(s.acceleration[k]);
     if (curved_) {
@@ -117,7 +128,7 @@ void TimeSeriesRecorder::sample(const World& world) {
   const std::vector<BodyId>& ws = wheelsets_;
   for (size_t k = 0; k < ws.size(); ++k) {
     const std::string& name = world.bodies()[size_t(ws[k].index)].name;
-    const Vec3 p = world.state(ws[k]).position;
+    const Vec3 p = state(ws[k]).position;
     maxima_.wheelset_lateral_displacement.offer(std::abs(curved_ ? world.track_point(p).offset : p.y()), t, name);
     const WheelsetContact& c = world.wheel_contacts()[k];
     for (int side = 0; side < 2; ++side) {
@@ -158,26 +169,26 @@ void TimeSeriesRecorder::sample(const World& world) {
     for (const double v : {s.air_spring_compression[0], s.air_spring_compression[1], s.yaw_damper_force[0],
                            s.yaw_damper_force[1], s.lateral_damper_force})
       put(v);
-  const BodyState ref = world.state(reference_);
+  const BodyState& ref = state(reference_);
   const std::string& ref_name = world.bodies()[size_t(reference_.index)].name;
   // Lateral deviation: wheelsets, then the body's front, centre and rear.
   // Lateral deviation (normal to the alignment on a curved track).
   std::vector<Deviation>& dev = maxima_.lateral_deviation;
   auto offset = [&](const Vec3& p) { return curved_ ? world.track_point(p).offset : p.y(); };
-  for (size_t k = 0; k < ws.size(); ++k) dev[k].peak.offer(std::abs(offset(world.state(ws[k]).position)), t, "");
+  for (size_t k = 0; k < ws.size(); ++k) dev[k].peak.offer(std::abs(offset(state(ws[k]).position)), t);
   for (size_t i = 0; i < car_points_.size(); ++i) {
-    const BodyState car = world.state(car_points_[i].first);
+    const BodyState& car = state(car_points_[i].first);
     const Vec3 along = car.orientation * Vec3(car_points_[i].second, 0, 0);
     const size_t k = ws.size() + 3 * i;
-    dev[k].peak.offer(std::abs(offset(car.position + along)), t, "");
-    dev[k + 1].peak.offer(std::abs(offset(car.position)), t, "");
-    dev[k + 2].peak.offer(std::abs(offset(car.position - along)), t, "");
+    dev[k].peak.offer(std::abs(offset(car.position + along)), t);
+    dev[k + 1].peak.offer(std::abs(offset(car.position)), t);
+    dev[k + 2].peak.offer(std::abs(offset(car.position - along)), t);
   }
   measure_clearance(world, t);
   // A wheel's outer face past a side barrier's inner face is over the barrier.
   const double reach = scenario_.vehicle.wheelset.back_to_back / 2 + kWheelWidth;
   for (const BodyId id : ws)
-    if (std::abs(offset(world.state(id).position)) + reach > scenario_.track.side_barriers.offset)
+    if (std::abs(offset(state(id).position)) + reach > scenario_.track.side_barriers.offset)
       breach("side barrier: " + world.bodies()[size_t(id.index)].name + " went over it", t);
   const Vec3 ref_a = curved_ ? Vec3(world.track_point(ref.position).axes.transpose() * ref.acceleration) : ref.acceleration;
   maxima_.body_vertical_acceleration.offer(std::abs(ref_a.z()), t, ref_name);
@@ -209,7 +220,7 @@ void TimeSeriesRecorder::measure_clearance(const World& world, double t) {
   std::vector<std::pair<Vec3, Vec3>>& at = wheelset_track_;
   at.resize(ws.size());
   for (size_t k = 0; k < ws.size(); ++k) {
-    const BodyState s = world.state(ws[k]);
+    const BodyState& s = world.states()[size_t(ws[k].index)];
     at[k] = {s.position, s.orientation * Vec3::UnitY()};
     if (!curved_) continue;
     const TrackPoint p = world.track_point(s.position);

@@ -180,14 +180,15 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& o) {
   const fs::path ts_tmp = ts_path.string() + kPartial;
   std::ofstream ts(ts_tmp, std::ios::binary);
   if (!ts) throw std::runtime_error("cannot write " + ts_tmp.string());
-  TimeSeriesRecorder recorder(sc, world, ts);
+  CsvWriter csv_writer;  // one thread formats both CSV streams' rows
+  TimeSeriesRecorder recorder(sc, world, ts, &csv_writer);
   // The instruments (without any, instruments.csv holds only its header
   // and no rows, metrics.csv only its header).
   const fs::path in_path = dir / "instruments.csv";
   const fs::path in_tmp = in_path.string() + kPartial;
   std::ofstream in_csv(in_tmp, std::ios::binary);
   if (!in_csv) throw std::runtime_error("cannot write " + in_tmp.string());
-  InstrumentRecorder instruments(sc, world, &in_csv);
+  InstrumentRecorder instruments(sc, world, &in_csv, &csv_writer);
   StabilityRecorder stability(sc, world);
   CurvingRecorder curving(sc, world);
   // The pose log for the renderer, at the cameras' frame rate in whole steps.

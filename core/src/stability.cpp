@@ -94,17 +94,19 @@ StabilityRecorder::StabilityRecorder(const Scenario& scenario, const World& worl
 void StabilityRecorder::observe(const World& world) {
   // Along the track: on a curve the stations and offsets of the alignment.
   const bool curved = world.curved_track();
+  const std::vector<BodyState>& states = world.states();
+  auto state = [&states](BodyId id) -> const BodyState& { return states[size_t(id.index)]; };
   auto along = [&](const Vec3& p) { return curved ? world.track_point(p).station : p.x(); };
   auto offset = [&](const Vec3& p) { return curved ? world.track_point(p).offset : p.y(); };
   samples_.put(world.time());
-  samples_.put(wheelsets_.empty() ? 0.0 : along(world.state(wheelsets_.front()).position) - x0_);
-  const Vec3 v = wheelsets_.empty() ? Vec3::Zero() : world.state(wheelsets_.front()).velocity;
+  samples_.put(wheelsets_.empty() ? 0.0 : along(state(wheelsets_.front()).position) - x0_);
+  const Vec3 v = wheelsets_.empty() ? Vec3::Zero() : state(wheelsets_.front()).velocity;
   samples_.put(curved ? v.norm() : v.x());
   for (size_t k = 0; k < wheelsets_.size(); ++k) {
     samples_.put(world.wheel_contacts()[k].force.y());
-    samples_.put(offset(world.state(wheelsets_[k]).position));
+    samples_.put(offset(state(wheelsets_[k]).position));
   }
-  for (size_t k = 0; k < frames_.size(); ++k) samples_.put(world.state(frames_[k]).acceleration.y());
+  for (size_t k = 0; k < frames_.size(); ++k) samples_.put(state(frames_[k]).acceleration.y());
 }
 
 RunningStability StabilityRecorder::result() const {

@@ -100,6 +100,7 @@ void World::Impl::describe_body(int body, const std::string& category, const std
   o.parts = std::move(parts);
   o.colour = colour;
   describe_contact_parts(body, o.parts);
+  moving_sources.push_back(int(dynamic_sources.size()));
   dynamic_sources.push_back({body, -1});
   scene.dynamic_objects.push_back(int(scene.objects.size()));
   scene.objects.push_back(std::move(o));
@@ -341,6 +342,13 @@ void World::Impl::build_track() {
 
   const SleeperSpec& sl = tr.sleepers;
   const FastenerSpec& fa = tr.fasteners;
+  // Room for every sleeper and clamp at once, and for the walls and bodies
+  // to come (room not used is never touched): regrowing the scene's
+  // objects, hundreds of them, copied them to fresh pages at every doubling.
+  std::size_t sleeper_count = 0;
+  for (double x = sl.first_position; x + sl.width / 2 <= len; x += sl.spacing) ++sleeper_count;
+  scene.objects.reserve(scene.objects.size() + sleeper_count * (fa.enabled ? 5 : 1) + 512);
+  sleepers.reserve(sleeper_count);
   int index = 0;
   for (double x = sl.first_position; x + sl.width / 2 <= len; x += sl.spacing, ++index) {
     const std::string sleeper = "sleeper_" + std::to_string(index);
@@ -359,6 +367,7 @@ void World::Impl::build_track() {
       // A breakable sleeper's pose may change: it is in the pose log.
       scene.objects.back().dynamic = true;
       scene.dynamic_objects.push_back(s.scene_object);
+      s.dynamic_source = int(dynamic_sources.size());
       dynamic_sources.push_back({-1, index});
     }
     sleepers.push_back(s);
@@ -729,12 +738,13 @@ void World::Impl::build_vehicle() {
 
 World::Impl::Impl(const Scenario& s) : scenario(s), dt(s.simulation.time_step) {
   // Bullet's pools are for 4096 manifolds and algorithms, set up (and so
-  // touched, some 4 MB) in every world: a few ms of each run's build. A
-  // pool that runs out falls back to the heap, so smaller ones change
-  // nothing but where the objects live.
+  // touched, some 4 MB) in every world: a few ms of each run's build; 64
+  // of each are 100 pages fewer to fault in than 256. A pool that runs out
+  // falls back to the heap, so smaller ones change nothing but where the
+  // objects live.
   btDefaultCollisionConstructionInfo pools;
-  pools.m_defaultMaxPersistentManifoldPoolSize = 256;
-  pools.m_defaultMaxCollisionAlgorithmPoolSize = 256;
+  pools.m_defaultMaxPersistentManifoldPoolSize = 64;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = 64;
   collision_config = std::make_unique<btDefaultCollisionConfiguration>(pools);
   dispatcher = std::make_unique<SeamlessDispatcher>(collision_config.get());
   cull.install(*dispatcher, s.simulation.narrow_phase == "closed_form");
@@ -839,6 +849,7 @@ long World::step_count() const { return impl_->steps; }
 double World::time_step() const { return impl_->dt; }
 const std::vector<BodyInfo>& World::bodies() const { return impl_->infos; }
 BodyState World::state(BodyId id) const { return impl_->states.at(size_t(id.index)); }
+const std::vector<BodyState>& World::states() const { return impl_->states; }
 std::vector<BodyId> World::bodies_with_role(BodyRole role) const {
   switch (role) {
     case BodyRole::CarBody: return impl_->car_bodies;
@@ -867,10 +878,9 @@ std::vector<ScenePose> World::dynamic_poses() const {
 void World::moving_poses(std::vector<IndexedPose>& out) const {
   out.clear();
   const Impl& w = *impl_;
-  for (std::size_t i = 0; i < w.dynamic_sources.size(); ++i) {
-    const auto [body, sleeper] = w.dynamic_sources[i];
-    if (body < 0 && w.sleepers[size_t(sleeper)].loose_body < 0) continue;
-    out.push_back({int(i), w.moving_pose(body, sleeper)});
+  for (const int i : w.moving_sources) {
+    const auto [body, sleeper] = w.dynamic_sources[size_t(i)];
+    out.push_back({i, w.moving_pose(body, sleeper)});
   }
 }
 ScenePose World::Impl::moving_pose(int body, int sleeper) const {

@@ -530,6 +530,9 @@ void World::Impl::break_sleeper(int index, double force) {
   dynamics->addRigidBody(body.get(), group::loose, group::loose_mask);
   s.loose_body = int(loose_sleepers.size());
   loose_sleepers.push_back(std::move(body));
+  if (s.dynamic_source >= 0)  // in the pose log: it moves from now on
+    moving_sources.insert(std::lower_bound(moving_sources.begin(), moving_sources.end(), s.dynamic_source),
+                          s.dynamic_source);
   events.push_back({double(steps) * dt, "sleeper_broken", "sleeper_" + std::to_string(index),
                     "loose body from now on", force});
 }

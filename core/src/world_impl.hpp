@@ -88,6 +88,7 @@ struct Sleeper {
   double strike_impulse = 0;   // impact_law bullet: horizontal impulse of the current strike [N s]
   int quiet_steps = 0;         // steps since the last wheel contact
   ScenePose laid;              // its pose as laid (held sleepers never move)
+  int dynamic_source = -1;     // its place in dynamic_sources (breakable sleepers)
 };
 
 // A track object the vehicle's steel parts strike through the impact law
@@ -509,6 +510,9 @@ struct World::Impl {
   // Source of each of scene.dynamic_objects' pose: (body index, -1) for a
   // vehicle body, (-1, sleeper index) for a breakable sleeper.
   std::vector<std::pair<int, int>> dynamic_sources;
+  // Those that can move, in order: every body, and the sleepers broken
+  // loose (break_sleeper adds them).
+  std::vector<int> moving_sources;
   // The pose of a dynamic source that moves: a body, or a sleeper broken loose.
   ScenePose moving_pose(int body, int sleeper) const;
   std::vector<BodyId> wheelsets, frames, car_bodies, side_frames;

@@ -49,6 +49,10 @@ TEST(Instruments, AccelerometerOnARollingWheelMatchesTheTrackerAndRolling) {
   rec.observe(w);
   const BodyId ws = Find(w, "wheelset_1");
   std::vector<double> vx;
+  // The tracker keeps no channels: its samples as they come.
+  std::array<std::vector<double>, 3> tracked;
+  for (int k = 0; k < 3; ++k) tracked[size_t(k)].push_back(rec.last_sample()[4 + size_t(k)]);
+  double tracked_max = std::abs(tracked[1].back());
   while (w.time() < 0.5 - 1e-9) {
     w.step();
     rec.observe(w);
@@ -56,18 +60,28 @@ TEST(Instruments, AccelerometerOnARollingWheelMatchesTheTrackerAndRolling) {
     // Tracker = the body point, to rounding.
     const BodyState s = w.state(ws);
     const Vec3 p = s.position + s.orientation * Vec3(0.43, 0, 0);
-    const std::size_t n = rec.times().size() - 1;
-    ASSERT_NEAR(rec.channel(1, 0)[n], p.x(), 1e-12);
-    ASSERT_NEAR(rec.channel(1, 1)[n], p.y(), 1e-12);
-    ASSERT_NEAR(rec.channel(1, 2)[n], p.z(), 1e-12);
+    ASSERT_EQ(rec.last_sample()[0], w.time());
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_NEAR(rec.last_sample()[4 + size_t(k)], p[k], 1e-12);
+      tracked[size_t(k)].push_back(rec.last_sample()[4 + size_t(k)]);
+    }
+    tracked_max = std::max(tracked_max, std::abs(p.y()));
   }
+  EXPECT_THROW(rec.channel(1, 0), std::logic_error);
+  // Its metric: the largest |y| it saw.
+  int tracker_metrics = 0;
+  for (const InstrumentMetric& m : rec.metrics()) {
+    if (m.instrument != "p") continue;
+    EXPECT_NEAR(m.value, tracked_max, 1e-12);
+    ++tracker_metrics;
+  }
+  EXPECT_EQ(tracker_metrics, 1);
   const double dt = sc.simulation.time_step;
   const std::size_t n = rec.times().size();
   ASSERT_EQ(n, 1001u);  // every step, from t = 0
   double worst_rolling = 0, worst_fd = 0;
   const std::vector<double> ax = rec.channel(0, 0), az = rec.channel(0, 2);
   const std::vector<double> hub_x = rec.channel(2, 0), hub_z = rec.channel(2, 2);
-  const std::array<std::vector<double>, 3> tracked = {rec.channel(1, 0), {}, rec.channel(1, 2)};
   for (std::size_t i = 200; i + 1 < n; ++i) {  // after 0.1 s
     // Relative to the hub: the rotation alone.
     const double rx = ax[i] - hub_x[i];

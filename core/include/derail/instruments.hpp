@@ -41,8 +41,10 @@ Vec3 point_acceleration(const Vec3& a_cg, const Vec3& omega, const Vec3& alpha, 
 
 class InstrumentRecorder {
  public:
-  // `out` receives instruments.csv (header now); null: keep the samples only.
-  InstrumentRecorder(const Scenario& scenario, const World& world, std::ostream* out);
+  // `out` receives instruments.csv (header now), its rows formatted by
+  // `writer`'s thread (null: one of the recorder's own); null `out`: keep
+  // the samples only.
+  InstrumentRecorder(const Scenario& scenario, const World& world, std::ostream* out, CsvWriter* writer = nullptr);
   // Call once at t = 0 and after every step: tracks the angular velocities
   // and appends a row every instrument_every() steps (from step 0); does
   // nothing without instruments.
@@ -52,12 +54,12 @@ class InstrumentRecorder {
   void flush();
 
   double sample_rate() const { return rate_; }
-  // The samples' times, and channel k of instrument i (ax, ay, az or x, y,
-  // z), as copies.
+  // The samples' times, and channel k (ax, ay, az) of instrument i, an
+  // accelerometer, as copies. A tracker keeps only its largest |y|.
   std::vector<double> times() const { return samples_.column(0); }
-  std::vector<double> channel(std::size_t instrument, int k) const {
-    return samples_.column(1 + instrument * 3 + std::size_t(k));
-  }
+  std::vector<double> channel(std::size_t instrument, int k) const;
+  // The last sample: its time, then each instrument's three values.
+  const std::vector<double>& last_sample() const { return last_; }
   // Filters the accelerometers and finds the trackers' maxima.
   std::vector<InstrumentMetric> metrics() const;
 
@@ -67,6 +69,12 @@ class InstrumentRecorder {
     int slot;        // index into omega_/alpha_
     Vec3 point;      // body axes
     bool accelerometer;
+    int column;      // an accelerometer's place among them in samples_; -1 for a tracker
+  };
+  struct TrackerPeak {
+    double value = 0;  // [m] largest |y|
+    double time = 0;   // [s]
+    bool seen = false;
   };
   const Scenario& scenario_;
   std::ostream* out_;
@@ -76,7 +84,10 @@ class InstrumentRecorder {
   bool first_ = true;
   long every_ = 1;
   double rate_ = 0;
-  SignalTable samples_;  // a row a sample: the time, then each instrument's 3 channels
+  int accelerometers_ = 0;
+  SignalTable samples_;  // a row a sample: the time, then each accelerometer's 3 channels
+  std::vector<double> last_;                // the last sample of every instrument
+  std::vector<TrackerPeak> tracker_peaks_;  // per instrument (trackers only)
   CsvRows rows_;  // after out_: the header is written first
 };
 

@@ -20,6 +20,9 @@ struct Peak {
   void offer(double v, double t, const std::string& w) {
     if (!seen || v > value) value = v, time = t, where = w, seen = true;
   }
+  void offer(double v, double t) {  // where it is known otherwise (Deviation)
+    if (!seen || v > value) value = v, time = t, seen = true;
+  }
 };
 
 // A lateral deviation (|y| from the track centre line) and when it was largest.
@@ -72,9 +75,10 @@ struct RunMaxima {
 // run gives the same bytes.
 class TimeSeriesRecorder {
  public:
-  TimeSeriesRecorder(const Scenario& scenario, const World& world, std::ostream& out);
+  // The rows are formatted and written by `writer`'s thread (null: one of
+  // the recorder's own; CsvRows).
+  TimeSeriesRecorder(const Scenario& scenario, const World& world, std::ostream& out, CsvWriter* writer = nullptr);
   // Appends one row for the world's current state and updates the maxima.
-  // The rows are formatted and written by a thread of their own (CsvRows);
   // flush() writes every row given so far.
   void sample(const World& world);
   void flush();
@@ -109,6 +113,10 @@ class TimeSeriesRecorder {
   BodyId reference_;  // body whose acceleration is "the body's" (car body or lone frame)
   CsvRows rows_;  // after out_: the header is written first
 };
+
+// Roll, pitch and yaw of an orientation [rad] (z-y'-x'' convention, yaw
+// applied first): the time series' angles.
+Vec3 roll_pitch_yaw(const Eigen::Quaterniond& orientation);
 
 // Mean forward speed of all bodies weighted by mass [m/s].
 double vehicle_speed(const World& world);

@@ -161,6 +161,9 @@ class World {
 
   const std::vector<BodyInfo>& bodies() const;
   BodyState state(BodyId id) const;
+  // Every body's state, in bodies() order (for the recorders, which read
+  // them all every sample).
+  const std::vector<BodyState>& states() const;
   std::vector<BodyId> bodies_with_role(BodyRole role) const;
 
   // Wheel-rail contact of each wheelset (bodies_with_role(Wheelset) order)
