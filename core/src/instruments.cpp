@@ -12,8 +12,8 @@ Vec3 point_acceleration(const Vec3& a_cg, const Vec3& omega, const Vec3& alpha, 
 }
 
 InstrumentRecorder::InstrumentRecorder(const Scenario& scenario, const World& world, std::ostream* out,
-                                       CsvWriter* writer)
-    : scenario_(scenario), out_(out), rows_(out, writer) {
+                                       OutputThread* thread)
+    : scenario_(scenario), out_(out), rows_(out, thread) {
   every_ = scenario.instrument_every();
   rate_ = scenario.instrument_sample_rate();
   const auto& infos = world.bodies();
@@ -37,11 +37,8 @@ InstrumentRecorder::InstrumentRecorder(const Scenario& scenario, const World& wo
   alpha_.assign(bodies_.size(), Vec3::Zero());
   last_.assign(1 + 3 * probes_.size(), 0.0);
   tracker_peaks_.assign(probes_.size(), {});
-  // The whole run's accelerometer samples, so that they never regrow (and
-  // copy); a tracker keeps only its largest |y|.
-  const std::size_t samples =
-      std::size_t(std::lround(scenario.simulation.duration / scenario.simulation.time_step) / every_ + 2);
-  samples_ = SignalTable(1 + 3 * std::size_t(accelerometers_), samples);
+  // The accelerometers' samples; a tracker keeps only its largest |y|.
+  samples_ = SignalTable(1 + 3 * std::size_t(accelerometers_), thread);
   if (out_ != nullptr) {
     std::string h = "time";
     for (const InstrumentSpec& in : scenario.instruments)

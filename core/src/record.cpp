@@ -32,8 +32,8 @@ double vehicle_speed(const World& world) {
 }
 
 TimeSeriesRecorder::TimeSeriesRecorder(const Scenario& scenario, const World& world, std::ostream& out,
-                                       CsvWriter* writer)
-    : scenario_(scenario), out_(out), rows_(&out, writer) {
+                                       OutputThread* thread)
+    : scenario_(scenario), out_(out), rows_(&out, thread) {
   for (size_t i = 0; i < world.bodies().size(); ++i) bodies_.push_back({int(i)});
   wheelsets_ = world.bodies_with_role(BodyRole::Wheelset);
   curved_ = world.curved_track();

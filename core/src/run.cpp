@@ -172,6 +172,8 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& o) {
   RunResult r;
   r.files.push_back("scenario.resolved.yaml");
   const auto start = std::chrono::steady_clock::now();
+  // Started first: it makes memory ready for the recorders while the world is built.
+  OutputThread output;
   World world(sc);
   r.vehicle_weight = world.vehicle_weight();
   r.static_wheel_load = world.static_wheel_load();
@@ -180,16 +182,15 @@ RunResult run_scenario(const Scenario& sc, const RunOptions& o) {
   const fs::path ts_tmp = ts_path.string() + kPartial;
   std::ofstream ts(ts_tmp, std::ios::binary);
   if (!ts) throw std::runtime_error("cannot write " + ts_tmp.string());
-  CsvWriter csv_writer;  // one thread formats both CSV streams' rows
-  TimeSeriesRecorder recorder(sc, world, ts, &csv_writer);
+  TimeSeriesRecorder recorder(sc, world, ts, &output);
   // The instruments (without any, instruments.csv holds only its header
   // and no rows, metrics.csv only its header).
   const fs::path in_path = dir / "instruments.csv";
   const fs::path in_tmp = in_path.string() + kPartial;
   std::ofstream in_csv(in_tmp, std::ios::binary);
   if (!in_csv) throw std::runtime_error("cannot write " + in_tmp.string());
-  InstrumentRecorder instruments(sc, world, &in_csv, &csv_writer);
-  StabilityRecorder stability(sc, world);
+  InstrumentRecorder instruments(sc, world, &in_csv, &output);
+  StabilityRecorder stability(sc, world, &output);
   CurvingRecorder curving(sc, world);
   // The pose log for the renderer, at the cameras' frame rate in whole steps.
   std::optional<TimedObserver> renderer;

@@ -4,14 +4,22 @@
 
 namespace derail {
 
-SignalTable::SignalTable(std::size_t width, std::size_t rows) : width_(width) {
-  reserve_populated(values_, width * rows);
+void SignalTable::add_chunk() {
+  if (thread_ != nullptr) {
+    chunks_.push_back(thread_->take_memory());
+  } else {
+    chunks_.emplace_back();
+    reserve_populated(chunks_.back(), kBlockValues);
+    chunks_.back().resize(kBlockValues);
+  }
+  next_ = chunks_.back().data();
+  chunk_end_ = next_ + kChunkValues;
 }
 
 std::vector<double> SignalTable::column(std::size_t c) const {
   std::vector<double> out;
   out.reserve(rows());
-  for (std::size_t i = c; i < values_.size(); i += width_) out.push_back(values_[i]);
+  for (std::size_t i = c; i < count_; i += width_) out.push_back(value(i));
   return out;
 }
 

@@ -67,7 +67,8 @@ std::vector<Override> ramp_down_overrides(const Scenario& base, const RampDown& 
           {"output.timeseries_rate", "50 Hz"}};
 }
 
-StabilityRecorder::StabilityRecorder(const Scenario& scenario, const World& world) : scenario_(scenario) {
+StabilityRecorder::StabilityRecorder(const Scenario& scenario, const World& world, OutputThread* thread)
+    : scenario_(scenario) {
   wheelsets_ = world.bodies_with_role(BodyRole::Wheelset);
   frames_ = world.bodies_with_role(BodyRole::BogieFrame);
   for (const BodyId id : wheelsets_) wheelset_names_.push_back(world.bodies()[size_t(id.index)].name);
@@ -82,9 +83,7 @@ StabilityRecorder::StabilityRecorder(const Scenario& scenario, const World& worl
     for (int k = 0; k < 2; ++k) sum_y_limit_.push_back((10e3 + axle_load / 3) / 2);
     frame_peak_limit_.push_back(12 - bogie_tonnes / 5);
   }
-  // A sample a step for the whole run, so that the signals never regrow.
-  const std::size_t samples = std::size_t(std::lround(scenario.simulation.duration / scenario.simulation.time_step) + 2);
-  samples_ = SignalTable(3 + 2 * wheelsets_.size() + frames_.size(), samples);
+  samples_ = SignalTable(3 + 2 * wheelsets_.size() + frames_.size(), thread);
   if (!wheelsets_.empty()) {
     const Vec3 p = world.state(wheelsets_.front()).position;
     x0_ = world.curved_track() ? world.track_point(p).station : p.x();

@@ -45,7 +45,7 @@ TEST(CsvRows, StreamsSharingAWriterKeepTheirOwnBytes) {
   std::ostringstream a_out, b_out;
   std::string a_expected, b_expected;
   {
-    CsvWriter writer;
+    OutputThread writer;
     CsvRows a(&a_out, &writer), b(&b_out, &writer);
     b.orientations_at({1});
     // a's 92 000 values are three of the writer's blocks, given while b's first fills.

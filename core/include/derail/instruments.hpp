@@ -42,9 +42,9 @@ Vec3 point_acceleration(const Vec3& a_cg, const Vec3& omega, const Vec3& alpha, 
 class InstrumentRecorder {
  public:
   // `out` receives instruments.csv (header now), its rows formatted by
-  // `writer`'s thread (null: one of the recorder's own); null `out`: keep
-  // the samples only.
-  InstrumentRecorder(const Scenario& scenario, const World& world, std::ostream* out, CsvWriter* writer = nullptr);
+  // `thread`, which also gives the samples' memory (null: the recorder's
+  // own); null `out`: keep the samples only.
+  InstrumentRecorder(const Scenario& scenario, const World& world, std::ostream* out, OutputThread* thread = nullptr);
   // Call once at t = 0 and after every step: tracks the angular velocities
   // and appends a row every instrument_every() steps (from step 0); does
   // nothing without instruments.

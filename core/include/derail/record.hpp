@@ -75,9 +75,9 @@ struct RunMaxima {
 // run gives the same bytes.
 class TimeSeriesRecorder {
  public:
-  // The rows are formatted and written by `writer`'s thread (null: one of
-  // the recorder's own; CsvRows).
-  TimeSeriesRecorder(const Scenario& scenario, const World& world, std::ostream& out, CsvWriter* writer = nullptr);
+  // The rows are formatted and written by `thread` (null: one of the
+  // recorder's own; CsvRows).
+  TimeSeriesRecorder(const Scenario& scenario, const World& world, std::ostream& out, OutputThread* thread = nullptr);
   // Appends one row for the world's current state and updates the maxima.
   // flush() writes every row given so far.
   void sample(const World& world);

@@ -90,7 +90,8 @@ std::vector<Override> ramp_down_overrides(const Scenario& base, const RampDown& 
 
 class StabilityRecorder {
  public:
-  StabilityRecorder(const Scenario& scenario, const World& world);
+  // The signals' memory from `thread` (null: the recorder's own).
+  StabilityRecorder(const Scenario& scenario, const World& world, OutputThread* thread = nullptr);
   // Once per step (and once at t = 0).
   void observe(const World& world);
   RunningStability result() const;
