@@ -1,6 +1,7 @@
 #include "derail/instruments.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "derail/filter.hpp"
 #include "derail/record.hpp"
@@ -77,7 +78,7 @@ void InstrumentRecorder::observe(const World& world) {
       if (p.accelerometer) samples_.put(v[k]);
       rows_.put(v[k]);
     }
-    // The first sample's on ties, as the largest |a| of a filtered channel.
+    // The largest |y|, and the first sample of it on ties.
     TrackerPeak& peak = tracker_peaks_[i];
     if (!p.accelerometer && (!peak.seen || std::abs(v.y()) > peak.value)) peak = {std::abs(v.y()), t, true};
   }

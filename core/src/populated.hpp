@@ -2,8 +2,8 @@
 // A page written for the first time costs a page fault; on the virtual
 // machines derail is run and tested on one costs some 9 µs, and asking the
 // kernel for a whole range at once (MADV_POPULATE_WRITE) some 0.7 µs a
-// page (docs/performance.md "Session 21"). The recorders reserve their
-// signals and rows for the whole run, so they are populated at once.
+// page (docs/performance.md "Session 21"): the blocks the output thread
+// keeps ready for the recorders (csv_rows.hpp) are populated at once.
 // Only page tables change: the contents and every output stay the same.
 #pragma once
 

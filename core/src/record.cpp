@@ -115,7 +115,7 @@ void TimeSeriesRecorder::sample(const World& world) {
   for (const BodyId id : bodies_) {
     const BodyState& s = state(id);
     for (int k = 0; k < 3; ++k) put(s.position[k]);
-    rows_.put_orientation(s.orientation);  // roll, pitch, yaw on the writer's thread
+    rows_.put_orientation(s.orientation);  // roll, pitch, yaw found on the output thread
     for (int k = 0; k < 3; ++k) put(s.velocity[k]);
     for (int k = 0; k < 3; ++k) put(s.acceleration[k]);
     if (curved_) {
