@@ -40,9 +40,21 @@ double total_vertical_wheel_force(const World& w) {
   return sum;
 }
 
+// The configuration of the speed figures (issue 15; README "Benchmark"):
+// the core's must-holds are held to it too.
+std::vector<Override> fast_configuration(std::vector<Override> overrides = {}) {
+  for (const char* kv : {"contact.method=table", "simulation.narrow_phase=closed_form", "simulation.track_pairs=station"}) {
+    const std::string s = kv;
+    overrides.push_back({s.substr(0, s.find('=')), s.substr(s.find('=') + 1)});
+  }
+  return overrides;
+}
+
 // 1. Static equilibrium: weight from the study's tables, not from the model.
-TEST(VehicleStatic, WagonWheelForcesCarryTheWeight) {
-  World w(test::load("wagon-52kmh-straight.yaml", {{"vehicle.speed", "0 m/s"}}));
+void expect_wagon_carries_its_weight(const std::vector<Override>& extra) {
+  std::vector<Override> overrides = {{"vehicle.speed", "0 m/s"}};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  World w(test::load("wagon-52kmh-straight.yaml", overrides));
   // Body 5.0 t (Table 7) + 2 bogies of 4500 kg (Table 6).
   const double weight = (5000 + 2 * 4500) * g;
   run_for(w, 1.5);
@@ -65,6 +77,10 @@ TEST(VehicleStatic, WagonWheelForcesCarryTheWeight) {
   }
   report("wagon: wheel forces sum to " + num(100 * (total / weight - 1)) +
          " % of the weight; worst wheel " + num(100 * worst) + " % off its share");
+}
+TEST(VehicleStatic, WagonWheelForcesCarryTheWeight) { expect_wagon_carries_its_weight({}); }
+TEST(VehicleStatic, WagonWheelForcesCarryTheWeightInTheFastConfiguration) {
+  expect_wagon_carries_its_weight(fast_configuration());
 }
 
 // The load path: a payload 2 m ahead of the body's centre reaches the
@@ -150,9 +166,11 @@ TEST(VehicleStatic, PrimaryDeflectionBothCoilsLoadedWagon) {
 // 3. Steady running on straight track. The wheelsets start 1 mm off the
 // centre line: a stable vehicle must not drift and the kinematic
 // oscillation must die out (no hunting at this speed).
-void expect_steady_running(const std::string& file, double duration) {
-  const Scenario sc = test::load(file, {{"simulation.duration", std::to_string(duration) + " s"},
-                                        {"vehicle.initial_lateral_offset", "1 mm"}});
+void expect_steady_running(const std::string& file, double duration, const std::vector<Override>& extra = {}) {
+  std::vector<Override> overrides = {{"simulation.duration", std::to_string(duration) + " s"},
+                                     {"vehicle.initial_lateral_offset", "1 mm"}};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  const Scenario sc = test::load(file, overrides);
   World w(sc);
   const auto ws = w.bodies_with_role(BodyRole::Wheelset);
   const double settle = 1.0;
@@ -193,6 +211,9 @@ void expect_steady_running(const std::string& file, double duration) {
 TEST(VehicleRunning, WagonAt52kmhRunsStraightAndSmooth) {
   expect_steady_running("wagon-52kmh-straight.yaml", 5.0);
 }
+TEST(VehicleRunning, WagonAt52kmhRunsStraightAndSmoothInTheFastConfiguration) {
+  expect_steady_running("wagon-52kmh-straight.yaml", 5.0, fast_configuration());
+}
 TEST(VehicleRunning, BogieAt27kmhRunsStraightAndSmooth) {
   expect_steady_running("bogie-27kmh-straight.yaml", 5.0);
 }
@@ -210,9 +231,10 @@ double flangeway_clearance(const Scenario& sc) {
 // degrees) up the flange (S1002's flange flank is ~70 degrees).
 bool on_flange(const WheelContact& w) { return w.in_contact && w.contact_angle > 0.6; }
 
-TEST(VehicleFlange, LateralImpactMeetsTheFlange) {
-  const Scenario sc = test::load("bogie-27kmh-straight.yaml",
-                                 {{"vehicle.initial_lateral_velocity", "0.8 m/s"}});
+void expect_flange_met(const std::vector<Override>& extra) {
+  std::vector<Override> overrides = {{"vehicle.initial_lateral_velocity", "0.8 m/s"}};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  const Scenario sc = test::load("bogie-27kmh-straight.yaml", overrides);
   const double clearance = flangeway_clearance(sc);
   World w(sc);
   const BodyId ws = w.bodies_with_role(BodyRole::Wheelset)[0];
@@ -242,6 +264,8 @@ TEST(VehicleFlange, LateralImpactMeetsTheFlange) {
   // On the flange it is an order of magnitude larger.
   EXPECT_GT(after, 5 * before);
 }
+TEST(VehicleFlange, LateralImpactMeetsTheFlange) { expect_flange_met({}); }
+TEST(VehicleFlange, LateralImpactMeetsTheFlangeInTheFastConfiguration) { expect_flange_met(fast_configuration()); }
 
 TEST(VehicleFlange, QuasiStaticPushRisesSteeplyPastTheClearance) {
   const Scenario sc = test::load("wagon-52kmh-straight.yaml");
