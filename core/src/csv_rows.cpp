@@ -13,14 +13,6 @@ namespace {
 constexpr std::size_t kReadyBlocks = 4;
 constexpr std::size_t kSpareBlocks = 3;
 
-// kBlockValues zeros, their pages faulted in by the calling thread.
-std::vector<double> fresh_memory() {
-  std::vector<double> v;
-  reserve_populated(v, kBlockValues);
-  v.resize(kBlockValues);
-  return v;
-}
-
 // The streaming stores of a block reach memory before the block is handed
 // on (the output thread reads them).
 void fence_streaming_stores() {
@@ -52,7 +44,7 @@ std::vector<double> OutputThread::take_memory() {
       return v;
     }
   }
-  return fresh_memory();
+  return populated_zeros(kBlockValues);
 }
 
 void OutputThread::give(Block&& full) {
@@ -104,7 +96,7 @@ void OutputThread::run() {
       }
     }
     if (make_ready) {
-      std::vector<double> memory = fresh_memory();
+      std::vector<double> memory = populated_zeros(kBlockValues);
       const std::lock_guard<std::mutex> lock(mutex_);
       ready_.push_back(std::move(memory));
       continue;

@@ -17,11 +17,13 @@ namespace derail {
 // pages fault in when written, as before.
 void populate_pages(const void* data, std::size_t bytes);
 
-// v.reserve(n) with the reserved storage populated.
-template <class T>
-void reserve_populated(std::vector<T>& v, std::size_t n) {
+// n zeros, their pages populated before they are written.
+inline std::vector<double> populated_zeros(std::size_t n) {
+  std::vector<double> v;
   v.reserve(n);
-  populate_pages(v.data(), v.capacity() * sizeof(T));
+  populate_pages(v.data(), v.capacity() * sizeof(double));
+  v.resize(n);
+  return v;
 }
 
 }  // namespace derail

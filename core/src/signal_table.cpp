@@ -5,13 +5,7 @@
 namespace derail {
 
 void SignalTable::add_chunk() {
-  if (thread_ != nullptr) {
-    chunks_.push_back(thread_->take_memory());
-  } else {
-    chunks_.emplace_back();
-    reserve_populated(chunks_.back(), kBlockValues);
-    chunks_.back().resize(kBlockValues);
-  }
+  chunks_.push_back(thread_ != nullptr ? thread_->take_memory() : populated_zeros(kBlockValues));
   next_ = chunks_.back().data();
   chunk_end_ = next_ + kChunkValues;
 }

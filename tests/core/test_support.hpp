@@ -27,6 +27,15 @@ inline Scenario load(const std::string& file, const std::vector<Override>& overr
   return load_scenario(scenario_path(file), overrides);
 }
 
+// `overrides` and the configuration of the speed figures (README
+// "Benchmark"): the contact table, the closed form and the station pairs.
+inline std::vector<Override> fast_configuration(std::vector<Override> overrides = {}) {
+  overrides.insert(overrides.end(), {{"contact.method", "table"},
+                                     {"simulation.narrow_phase", "closed_form"},
+                                     {"simulation.track_pairs", "station"}});
+  return overrides;
+}
+
 inline std::string read_file(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;

@@ -155,9 +155,7 @@ TEST(TrackPairs, APairEndsWithItsCandidateAndIdlesOnlyWithoutPoints) {
 // wheelsets held within the wall's free travel plus 0.1 m, as with Bullet's
 // broadphase (test_face_contact.cpp).
 TEST(TrackPairs, TheWagonOntoTheDcpStaysBoundedAndContained) {
-  derail::World w(derail::test::load("wagon-52kmh-dcp1.yaml", {{"simulation.track_pairs", "station"},
-                                                              {"simulation.narrow_phase", "closed_form"},
-                                                              {"contact.method", "table"}}));
+  derail::World w(derail::test::load("wagon-52kmh-dcp1.yaml", derail::test::fast_configuration()));
   derail::test::expect_bounded_derailment(w, 2.0);
   bool struck = false;
   for (const derail::Event& e : w.events()) struck = struck || e.type == "dcp_contact";
@@ -174,9 +172,7 @@ TEST(TrackPairs, TheWagonOntoTheDcpStaysBoundedAndContained) {
 // their islands), and the run stays bounded (no 1 ms sample gains 1 % of
 // the energy) through them.
 TEST(TrackPairs, LooseSleepersStruckByTheStationPairsStayBounded) {
-  derail::World w(derail::test::load("ktx-like-300kmh-nodcp.yaml", {{"simulation.track_pairs", "station"},
-                                                                    {"simulation.narrow_phase", "closed_form"},
-                                                                    {"contact.method", "table"}}));
+  derail::World w(derail::test::load("ktx-like-300kmh-nodcp.yaml", derail::test::fast_configuration()));
   derail::test::expect_bounded_derailment(w, 1.6);
   EXPECT_GT(w.sleepers_broken(), 0);
 }
@@ -188,9 +184,7 @@ TEST(TrackPairs, LooseSleepersStruckByTheStationPairsStayBounded) {
 TEST(TrackPairs, TheDerailmentsAt300KmhStayBoundedInTheFastConfiguration) {
   for (const char* file : {"ktx-like-300kmh-dcp1.yaml", "ktx-like-300kmh-dcp2.yaml", "ktx-like-300kmh-dcp3.yaml"}) {
     SCOPED_TRACE(file);
-    const derail::Scenario s = derail::test::load(file, {{"simulation.track_pairs", "station"},
-                                                         {"simulation.narrow_phase", "closed_form"},
-                                                         {"contact.method", "table"}});
+    const derail::Scenario s = derail::test::load(file, derail::test::fast_configuration());
     derail::World w(s);
     derail::test::expect_bounded_derailment(w, s.simulation.duration);
     bool struck = false;

@@ -40,21 +40,14 @@ double total_vertical_wheel_force(const World& w) {
   return sum;
 }
 
-// The configuration of the speed figures (issue 15; README "Benchmark"):
-// the core's must-holds are held to it too.
-std::vector<Override> fast_configuration(std::vector<Override> overrides = {}) {
-  for (const char* kv : {"contact.method=table", "simulation.narrow_phase=closed_form", "simulation.track_pairs=station"}) {
-    const std::string s = kv;
-    overrides.push_back({s.substr(0, s.find('=')), s.substr(s.find('=') + 1)});
-  }
-  return overrides;
+// The core's must-holds are held to the fast configuration too (issue 15).
+std::vector<Override> configured(std::vector<Override> overrides, bool fast) {
+  return fast ? test::fast_configuration(std::move(overrides)) : overrides;
 }
 
 // 1. Static equilibrium: weight from the study's tables, not from the model.
-void expect_wagon_carries_its_weight(const std::vector<Override>& extra) {
-  std::vector<Override> overrides = {{"vehicle.speed", "0 m/s"}};
-  overrides.insert(overrides.end(), extra.begin(), extra.end());
-  World w(test::load("wagon-52kmh-straight.yaml", overrides));
+void expect_wagon_carries_its_weight(bool fast) {
+  World w(test::load("wagon-52kmh-straight.yaml", configured({{"vehicle.speed", "0 m/s"}}, fast)));
   // Body 5.0 t (Table 7) + 2 bogies of 4500 kg (Table 6).
   const double weight = (5000 + 2 * 4500) * g;
   run_for(w, 1.5);
@@ -78,10 +71,8 @@ void expect_wagon_carries_its_weight(const std::vector<Override>& extra) {
   report("wagon: wheel forces sum to " + num(100 * (total / weight - 1)) +
          " % of the weight; worst wheel " + num(100 * worst) + " % off its share");
 }
-TEST(VehicleStatic, WagonWheelForcesCarryTheWeight) { expect_wagon_carries_its_weight({}); }
-TEST(VehicleStatic, WagonWheelForcesCarryTheWeightInTheFastConfiguration) {
-  expect_wagon_carries_its_weight(fast_configuration());
-}
+TEST(VehicleStatic, WagonWheelForcesCarryTheWeight) { expect_wagon_carries_its_weight(false); }
+TEST(VehicleStatic, WagonWheelForcesCarryTheWeightInTheFastConfiguration) { expect_wagon_carries_its_weight(true); }
 
 // The load path: a payload 2 m ahead of the body's centre reaches the
 // bogies by the lever rule between the centre pivots, and each bogie's
@@ -166,11 +157,10 @@ TEST(VehicleStatic, PrimaryDeflectionBothCoilsLoadedWagon) {
 // 3. Steady running on straight track. The wheelsets start 1 mm off the
 // centre line: a stable vehicle must not drift and the kinematic
 // oscillation must die out (no hunting at this speed).
-void expect_steady_running(const std::string& file, double duration, const std::vector<Override>& extra = {}) {
-  std::vector<Override> overrides = {{"simulation.duration", std::to_string(duration) + " s"},
-                                     {"vehicle.initial_lateral_offset", "1 mm"}};
-  overrides.insert(overrides.end(), extra.begin(), extra.end());
-  const Scenario sc = test::load(file, overrides);
+void expect_steady_running(const std::string& file, double duration, bool fast = false) {
+  const Scenario sc = test::load(file, configured({{"simulation.duration", std::to_string(duration) + " s"},
+                                                   {"vehicle.initial_lateral_offset", "1 mm"}},
+                                                  fast));
   World w(sc);
   const auto ws = w.bodies_with_role(BodyRole::Wheelset);
   const double settle = 1.0;
@@ -212,7 +202,7 @@ TEST(VehicleRunning, WagonAt52kmhRunsStraightAndSmooth) {
   expect_steady_running("wagon-52kmh-straight.yaml", 5.0);
 }
 TEST(VehicleRunning, WagonAt52kmhRunsStraightAndSmoothInTheFastConfiguration) {
-  expect_steady_running("wagon-52kmh-straight.yaml", 5.0, fast_configuration());
+  expect_steady_running("wagon-52kmh-straight.yaml", 5.0, true);
 }
 TEST(VehicleRunning, BogieAt27kmhRunsStraightAndSmooth) {
   expect_steady_running("bogie-27kmh-straight.yaml", 5.0);
@@ -231,10 +221,8 @@ double flangeway_clearance(const Scenario& sc) {
 // degrees) up the flange (S1002's flange flank is ~70 degrees).
 bool on_flange(const WheelContact& w) { return w.in_contact && w.contact_angle > 0.6; }
 
-void expect_flange_met(const std::vector<Override>& extra) {
-  std::vector<Override> overrides = {{"vehicle.initial_lateral_velocity", "0.8 m/s"}};
-  overrides.insert(overrides.end(), extra.begin(), extra.end());
-  const Scenario sc = test::load("bogie-27kmh-straight.yaml", overrides);
+void expect_flange_met(bool fast) {
+  const Scenario sc = test::load("bogie-27kmh-straight.yaml", configured({{"vehicle.initial_lateral_velocity", "0.8 m/s"}}, fast));
   const double clearance = flangeway_clearance(sc);
   World w(sc);
   const BodyId ws = w.bodies_with_role(BodyRole::Wheelset)[0];
@@ -264,8 +252,8 @@ void expect_flange_met(const std::vector<Override>& extra) {
   // On the flange it is an order of magnitude larger.
   EXPECT_GT(after, 5 * before);
 }
-TEST(VehicleFlange, LateralImpactMeetsTheFlange) { expect_flange_met({}); }
-TEST(VehicleFlange, LateralImpactMeetsTheFlangeInTheFastConfiguration) { expect_flange_met(fast_configuration()); }
+TEST(VehicleFlange, LateralImpactMeetsTheFlange) { expect_flange_met(false); }
+TEST(VehicleFlange, LateralImpactMeetsTheFlangeInTheFastConfiguration) { expect_flange_met(true); }
 
 TEST(VehicleFlange, QuasiStaticPushRisesSteeplyPastTheClearance) {
   const Scenario sc = test::load("wagon-52kmh-straight.yaml");
